@@ -15,7 +15,7 @@ offset. See `FAULT_*` and sil/rig/rig.py's `inject_*` methods.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from llvmlite import ir
@@ -44,19 +44,58 @@ FAULT_OFFSET = 2  # value + a + b * (t - start): offset a, drift b per second
 FAULT_NOISE = 3  # value + a * N(0, 1) each scan
 FAULT_MODES = {"none": FAULT_NONE, "stuck_raw": FAULT_STUCK_RAW, "offset": FAULT_OFFSET, "noise": FAULT_NOISE}
 HEARTBEAT_INDEX = -2  # C_INDEX of the bench heartbeat (-1: an input no plant signal drives)
+# The active rows as a plan (Codec.update_rows): per row its kind, byte offset, plant index and
+# table row. The common slots (a healthy INT, DINT, REAL or BOOL terminal, the UINT heartbeat) have
+# a kind of their own, so the scan does not dispatch on the type through the generic path (which
+# costs about four times as much per slot); any other slot, and every faulty one, takes that path.
+PLAN_KIND, PLAN_OFFSET, PLAN_INDEX, PLAN_ROW = range(4)
+KIND_GENERIC, KIND_INT, KIND_DINT, KIND_REAL, KIND_BOOL, KIND_HEARTBEAT_UINT = range(6)
+_FAST_KINDS = {TYPE_CODES["INT"]: KIND_INT, TYPE_CODES["DINT"]: KIND_DINT, TYPE_CODES["REAL"]: KIND_REAL,
+               TYPE_CODES["BOOL"]: KIND_BOOL}
 
 
-@dataclass(frozen=True)
+@dataclass
 class Codec:
-    encode_table: np.ndarray  # inputs bound to plant outputs
+    """The two tables, and the plans of the rows that do something every scan (`update_rows`)."""
+
+    encode_table: np.ndarray  # every input slot; column 0 = plant output index, HEARTBEAT_INDEX or -1
     decode_table: np.ndarray  # every output slot; column 0 = plant input index or -1
+    encode_rows: np.ndarray = field(default_factory=lambda: _plan([], np.zeros((0, COLUMNS))))
+    decode_rows: np.ndarray = field(default_factory=lambda: _plan([], np.zeros((0, COLUMNS))))
+
+    def update_rows(self) -> None:
+        """Recompute the plans (after a fault is injected or cleared): an input slot is encoded
+        when a plant signal or the heartbeat drives it or it is stuck; an output slot is
+        decoded when it drives a plant input. The others cost nothing per scan (an HMI input
+        keeps what the rig wrote; the trace keeps every output's raw bytes)."""
+        table = self.encode_table
+        encoded = np.flatnonzero((table[:, C_INDEX] >= 0) | (table[:, C_INDEX] == HEARTBEAT_INDEX)
+                                 | (table[:, C_FAULT] == FAULT_STUCK_RAW))
+        self.encode_rows = _plan(encoded, table)
+        self.decode_rows = _plan(np.flatnonzero(self.decode_table[:, C_INDEX] >= 0), self.decode_table)
+
+
+def _plan(rows, table: np.ndarray) -> np.ndarray:
+    plan = np.zeros((len(rows), 4), dtype=np.int64)
+    for j, row in enumerate(rows):
+        code, index = int(table[row, C_CODE]), int(table[row, C_INDEX])
+        kind = KIND_GENERIC
+        if table[row, C_FAULT] == FAULT_NONE:
+            if index >= 0:
+                kind = _FAST_KINDS.get(code, KIND_GENERIC)
+            elif index == HEARTBEAT_INDEX and code == TYPE_CODES["UINT"]:
+                kind = KIND_HEARTBEAT_UINT
+        plan[j] = (kind, int(table[row, C_OFFSET]), index, row)
+    return plan
 
 
 def build_codec(layout: ImageLayout, plant_outputs: tuple[str, ...], plant_inputs: tuple[str, ...]) -> Codec:
     encode = [_row(slot, _plant_index(slot, plant_outputs) if slot.signal.plant else
                    HEARTBEAT_INDEX if slot.signal.role == "heartbeat" else -1) for slot in layout.inputs]
     decode = [_row(slot, _plant_index(slot, plant_inputs) if slot.signal.plant else -1) for slot in layout.outputs]
-    return Codec(_table(encode), _table(decode))
+    codec = Codec(_table(encode), _table(decode))
+    codec.update_rows()
+    return codec
 
 
 def _plant_index(slot: SignalSlot, names: tuple[str, ...]) -> int:
@@ -178,27 +217,51 @@ def _faulty(table, row, value, t):
     return value
 
 
+@njit(cache=True, inline="always")
+def _rounded(table, row, value):
+    """An integer terminal's count for an engineering value: rounded and saturated."""
+    raw = table[row, C_RAW_AT_ZERO] + value / table[row, C_ENG_PER_RAW]
+    return min(max(np.floor(raw + 0.5), table[row, C_RAW_MIN]), table[row, C_RAW_MAX])
+
+
 @njit(cache=True)
 def _to_raw(table, row, value):
     code = int(table[row, C_CODE])
-    raw = table[row, C_RAW_AT_ZERO] + value / table[row, C_ENG_PER_RAW]
     if code != 8 and code != 9:  # integer terminal: round and saturate
-        raw = min(max(np.floor(raw + 0.5), table[row, C_RAW_MIN]), table[row, C_RAW_MAX])
-    return raw
+        return _rounded(table, row, value)
+    return table[row, C_RAW_AT_ZERO] + value / table[row, C_ENG_PER_RAW]
 
 
 @njit(cache=True)
-def encode_inputs(table, y, image, t):
-    for row in range(table.shape[0]):
-        offset, code = int(table[row, C_OFFSET]), int(table[row, C_CODE])
-        if int(table[row, C_FAULT]) == FAULT_STUCK_RAW:
-            write_raw(image, offset, code, table[row, C_FAULT_A])
-        elif table[row, C_INDEX] >= 0:
-            value = _faulty(table, row, y[int(table[row, C_INDEX])], t)
-            write_raw(image, offset, code, _to_raw(table, row, value))
-        elif table[row, C_INDEX] == HEARTBEAT_INDEX:
-            beat = read_raw(image, offset, code) + 1.0
-            write_raw(image, offset, code, 0.0 if beat > table[row, C_RAW_MAX] else beat)
+def encode_inputs(table, plan, y, image, t):
+    """Encode the input slots of `plan` (Codec.encode_rows) from the plant outputs y."""
+    for j in range(plan.shape[0]):
+        kind, offset, row = plan[j, PLAN_KIND], plan[j, PLAN_OFFSET], plan[j, PLAN_ROW]
+        if kind == KIND_INT:
+            store_i16(image, offset, np.int16(_rounded(table, row, y[plan[j, PLAN_INDEX]])))
+        elif kind == KIND_DINT:
+            store_i32(image, offset, np.int32(_rounded(table, row, y[plan[j, PLAN_INDEX]])))
+        elif kind == KIND_REAL:
+            value = table[row, C_RAW_AT_ZERO] + y[plan[j, PLAN_INDEX]] / table[row, C_ENG_PER_RAW]
+            store_f32(image, offset, np.float32(value))
+        elif kind == KIND_HEARTBEAT_UINT:
+            store_u16(image, offset, load_u16(image, offset) + np.uint16(1))  # wraps at 65535 -> 0
+        else:
+            _encode_generic(table, row, y, image, t)
+
+
+@njit(cache=True)
+def _encode_generic(table, row, y, image, t):
+    """One input slot of any type, with its fault."""
+    offset, code = int(table[row, C_OFFSET]), int(table[row, C_CODE])
+    if int(table[row, C_FAULT]) == FAULT_STUCK_RAW:
+        write_raw(image, offset, code, table[row, C_FAULT_A])
+    elif table[row, C_INDEX] >= 0:
+        value = _faulty(table, row, y[int(table[row, C_INDEX])], t)
+        write_raw(image, offset, code, _to_raw(table, row, value))
+    elif table[row, C_INDEX] == HEARTBEAT_INDEX:
+        beat = read_raw(image, offset, code) + 1.0
+        write_raw(image, offset, code, 0.0 if beat > table[row, C_RAW_MAX] else beat)
 
 
 @njit(cache=True)
@@ -209,15 +272,30 @@ def read_inputs(table, image, raw_values):
 
 
 @njit(cache=True)
-def decode_outputs(table, image, u, raw_values, t):
-    for row in range(table.shape[0]):
+def decode_outputs(table, plan, image, u, t):
+    """Decode the output slots of `plan` (Codec.decode_rows) into the plant inputs u, through
+    the terminal's fault if it has one."""
+    for j in range(plan.shape[0]):
+        kind, offset, row = plan[j, PLAN_KIND], plan[j, PLAN_OFFSET], plan[j, PLAN_ROW]
+        if kind == KIND_INT:
+            raw = float(load_i16(image, offset))
+        elif kind == KIND_BOOL:
+            raw = 1.0 if image[offset] != 0 else 0.0
+        else:
+            _decode_generic(table, row, image, u, t)
+            continue
+        u[plan[j, PLAN_INDEX]] = (raw - table[row, C_RAW_AT_ZERO]) * table[row, C_ENG_PER_RAW]
+
+
+@njit(cache=True)
+def _decode_generic(table, row, image, u, t):
+    """One output slot of any type, with its fault."""
+    if int(table[row, C_FAULT]) == FAULT_STUCK_RAW:
+        raw = table[row, C_FAULT_A]
+    else:
         raw = read_raw(image, int(table[row, C_OFFSET]), int(table[row, C_CODE]))
-        raw_values[row] = raw  # what the PLC commanded, whatever the terminal does with it
-        if int(table[row, C_FAULT]) == FAULT_STUCK_RAW:
-            raw = table[row, C_FAULT_A]
-        if table[row, C_INDEX] >= 0:
-            value = (raw - table[row, C_RAW_AT_ZERO]) * table[row, C_ENG_PER_RAW]
-            u[int(table[row, C_INDEX])] = _faulty(table, row, value, t)
+    value = (raw - table[row, C_RAW_AT_ZERO]) * table[row, C_ENG_PER_RAW]
+    u[int(table[row, C_INDEX])] = _faulty(table, row, value, t)
 
 
 @njit(cache=True)

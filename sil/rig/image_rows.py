@@ -1,8 +1,9 @@
 """Rows of image bytes <-> raw values per slot, vectorised over scans.
 
-The rig keeps the input image of every scan as bytes (sil/rig/loop.py) and
-turns them into the trace's `in.*` columns only when the trace is read;
-a replay turns those columns back into images. Raw values are the ones
+The rig keeps the input and output images of every scan as bytes
+(sil/rig/loop.py); the trace decodes a signal's column from them only when
+it is read (sil/trace.py ImageColumns); a replay turns those columns back
+into images. Raw values are the ones
 `sil.io.codec.read_raw` gives (BOOL as 0.0 / 1.0); slots are little-endian,
 as the codec writes them.
 """
@@ -11,6 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from sil.io.layout import SignalSlot
+from sil.trace import BOOL_DTYPE, ImageColumns, raw_column
 
 RAW_DTYPES = {"BOOL": "<u1", "SINT": "<i1", "INT": "<i2", "DINT": "<i4", "LINT": "<i8", "USINT": "<u1",
               "BYTE": "<u1", "UINT": "<u2", "WORD": "<u2", "UDINT": "<u4", "DWORD": "<u4", "ULINT": "<u8",
@@ -23,11 +25,17 @@ def slot_dtype(slot: SignalSlot) -> np.dtype:
 
 def slot_values(images: np.ndarray, slot: SignalSlot) -> np.ndarray:
     """One slot's raw values (float64) over rows of image bytes."""
-    if slot.signal.iec_type == "BOOL":
-        return (images[:, slot.offset] != 0).astype(np.float64)
-    dtype = slot_dtype(slot)
-    raw = np.ascontiguousarray(images[:, slot.offset:slot.offset + dtype.itemsize]).view(dtype)[:, 0]
-    return raw.astype(np.float64)
+    return raw_column(images, slot.offset, _column_dtype(slot))
+
+
+def image_columns(names: tuple[str, ...], images: np.ndarray, slots: tuple[SignalSlot, ...]) -> ImageColumns:
+    """The trace's columns of these slots (named `names`), over rows of image bytes."""
+    return ImageColumns(tuple(names), images, tuple(slot.offset for slot in slots),
+                        tuple(_column_dtype(slot) for slot in slots))
+
+
+def _column_dtype(slot: SignalSlot) -> str:
+    return BOOL_DTYPE if slot.signal.iec_type == "BOOL" else RAW_DTYPES[slot.signal.iec_type]
 
 
 def slot_bytes(raw: np.ndarray, slot: SignalSlot) -> np.ndarray:

@@ -7,11 +7,12 @@ Per scan k at time t_k = k T:
   3. the plant advances to t_k+1 under the commands of the PREVIOUS scan
      (one period of computation and output delay, as on a fieldbus PLC);
   4. this scan's outputs are decoded into the plant inputs for the next one.
-One trace row per scan: t_k, the plant outputs, the plant inputs used and
-the PLC outputs as raw image values; beside it, in `input_rows`, the bytes of
-the input image as that scan read them (a copy of a few dozen bytes, where
-decoding every slot would cost more than the PLC scan itself; the rig
-decodes them into the trace's `in.*` columns when the trace is read).
+One trace row per scan: t_k, the plant outputs and the plant inputs used
+(float64, in `trace`), and the bytes of the input image as the scan read it
+and of the output image it wrote (`input_rows`, `output_rows`: copies of a
+few dozen bytes, where decoding every slot would cost more than the PLC scan
+itself; the trace decodes a signal when it is read, sil/trace.py). Only
+the codec's active rows are encoded and decoded (Codec.update_rows).
 
 With `plc_halted` the PLC does not scan and its output image reads all
 zero: a stopped PLC, or a fieldbus watchdog dropping the outputs to 0 V.
@@ -26,21 +27,22 @@ from sil.rig.native import call_plant_output, call_plant_step, call_plc_step
 
 @njit(cache=True)
 def run_scans(n_scans, first_scan, period_s, plc_step_address, image_in, image_out, plant_step_address, plant_output_address,
-              x, u, p, y, encode_table, decode_table, plc_outputs, input_rows, trace, trace_row, plc_halted):
-    ny, nu, no = y.shape[0], u.shape[0], plc_outputs.shape[0]
+              x, u, p, y, encode_table, encode_rows, decode_table, decode_rows, trace, input_rows, output_rows, trace_row,
+              plc_halted):
+    ny, nu = y.shape[0], u.shape[0]
     for k in range(n_scans):
         t = (first_scan + k) * period_s
         call_plant_output(plant_output_address, x, u, p, t, y)
-        encode_inputs(encode_table, y, image_in, t)
+        encode_inputs(encode_table, encode_rows, y, image_in, t)
         row = trace_row + k
         input_rows[row, :] = image_in
         if plc_halted:
             image_out[:] = 0
         else:
             call_plc_step(plc_step_address, image_in.ctypes.data, image_out.ctypes.data)
+        output_rows[row, :] = image_out
         trace[row, 0] = t
         trace[row, 1:1 + ny] = y
         trace[row, 1 + ny:1 + ny + nu] = u
         call_plant_step(plant_step_address, x, u, p, period_s)
-        decode_outputs(decode_table, image_out, u, plc_outputs, t)
-        trace[row, 1 + ny + nu:1 + ny + nu + no] = plc_outputs
+        decode_outputs(decode_table, decode_rows, image_out, u, t)

@@ -17,6 +17,7 @@ Transport passed as `plc`, puts a soft-PLC process or a CAN bus between.
 from __future__ import annotations
 
 from contextlib import contextmanager
+from dataclasses import replace
 from pathlib import Path
 from typing import Callable, Iterator
 
@@ -26,18 +27,17 @@ from sil.io.codec import (C_FAULT, C_FAULT_A, C_FAULT_B, C_FAULT_T0, FAULT_MODES
                           build_codec, read_raw, seed_codec, write_raw)
 from sil.plant.interface import PlantModel
 from sil.plc import PlcLibrary
-from sil.rig.image_rows import slot_values
+from sil.rig.image_rows import image_columns
 from sil.rig.loop import run_scans
 from sil.trace import Trace
 from sil.transport import Transport, attach_transport
 
-# Trace rows reserved up front: 2^19 scans = 8.7 min of virtual time, about 350 MB of address
+# Trace rows reserved up front: 2^19 scans = 8.7 min of virtual time, about 300 MB of address
 # space that the kernel backs only as rows are written, so a long run never stops to copy its
 # trace into a larger one (a copy costs about as much as running the scans); beyond it the
 # reservation doubles. A system that refuses the reservation gets a small one that grows.
 _RESERVED_TRACE_ROWS = 2 ** 19
 _FALLBACK_TRACE_ROWS = 4096
-_DECODE_CHUNK_ROWS = 1024  # in.* columns are filled this many rows at a time (they stay in cache)
 
 
 FROZEN = "frozen"  # a fault mode of inject_fault made of stuck_raw at the present value
@@ -70,18 +70,20 @@ class Rig:
         self.u = np.zeros(len(plant.inputs))
         self.y = np.zeros(len(plant.outputs))
         self.p = plant.params.copy()
-        self.plc_outputs = np.zeros(len(self.layout.outputs))
         self.scan = 0
         self.seed = seed
         self.plc_halted = False  # True: the PLC does not scan and its outputs read 0 (watchdog)
         seed_codec(seed)
-        # trace columns: plant outputs, plant inputs (u.*), PLC outputs (raw), PLC inputs as read (in.*, raw)
-        self.names = (*plant.outputs, *(f"u.{n}" for n in plant.inputs), *(s.signal.name for s in self.layout.outputs),
-                      *(f"in.{s.signal.name}" for s in self.layout.inputs))
-        # the input image of every scan, decoded into the in.* columns when the trace is read
-        self._rows, self._input_rows = _reserve_trace((1 + len(self.names), self.transport.input_image.size))
-        self._decoded_rows = 0
-        self._first_input_column = 1 + len(self.names) - len(self.layout.inputs)
+        # trace columns: plant outputs, plant inputs (u.*) as float64; PLC outputs and PLC inputs as read
+        # (in.*) as the bytes of every scan's image areas, decoded to raw values when read
+        self._output_columns = image_columns(tuple(s.signal.name for s in self.layout.outputs),
+                                             np.zeros((0, 0), dtype=np.uint8), self.layout.outputs)
+        self._input_columns = image_columns(tuple(f"in.{s.signal.name}" for s in self.layout.inputs),
+                                            np.zeros((0, 0), dtype=np.uint8), self.layout.inputs)
+        self.names = (*plant.outputs, *(f"u.{n}" for n in plant.inputs), *self._output_columns.names,
+                      *self._input_columns.names)
+        self._rows, self._input_rows, self._output_rows = _reserve_trace(
+            1 + len(plant.outputs) + len(plant.inputs), self.transport.input_image.size, self.transport.output_image.size)
         self.transport.init()
         self.transport.input_image[:] = 0
         self.transport.output_image[:] = 0
@@ -138,10 +140,12 @@ class Rig:
                 raise ValueError(f"raw value {a} is outside {slot.signal.iec_type}'s range {raw_range}")
         table[row, C_FAULT], table[row, C_FAULT_A], table[row, C_FAULT_B] = code, a, b
         table[row, C_FAULT_T0] = self.time_s
+        self.codec.update_rows()
 
     def clear_faults(self) -> None:
         for table in (self.codec.encode_table, self.codec.decode_table):
             table[:, C_FAULT:] = 0.0
+        self.codec.update_rows()
 
     def _slot_row(self, name: str) -> tuple[np.ndarray, int]:
         for table, slots in ((self.codec.encode_table, self.layout.inputs), (self.codec.decode_table, self.layout.outputs)):
@@ -182,10 +186,11 @@ class Rig:
         if count <= 0:
             return
         self._reserve(self.scan + count)
+        codec = self.codec
         run_scans(count, self.scan, self.period_s, self.transport.step_address, self.transport.input_image,
-                  self.transport.output_image, self.plant.step_c.address, self.plant.output_c.address, self.x, self.u, self.p, self.y,
-                  self.codec.encode_table, self.codec.decode_table, self.plc_outputs, self._input_rows, self._rows,
-                  self.scan, self.plc_halted)
+                  self.transport.output_image, self.plant.step_c.address, self.plant.output_c.address, self.x, self.u,
+                  self.p, self.y, codec.encode_table, codec.encode_rows, codec.decode_table, codec.decode_rows,
+                  self._rows, self._input_rows, self._output_rows, self.scan, self.plc_halted)
         self.scan += count
         if self._stream is not None and self.scan - self._streamed >= _STREAM_ROWS:
             self.flush_trace()
@@ -204,8 +209,7 @@ class Rig:
         """Append the scans not yet written to the streamed trace file."""
         if self._stream is None or self.scan <= self._streamed:
             return
-        self._decode_input_rows()
-        np.savetxt(self._stream, self._rows[self._streamed: self.scan], fmt="%.17g", delimiter=",")
+        np.savetxt(self._stream, self.trace.rows(slice(self._streamed, self.scan)).data, fmt="%.17g", delimiter=",")
         self._stream.flush()
         self._streamed = self.scan
 
@@ -214,12 +218,15 @@ class Rig:
             size = max(rows, 2 * self._rows.shape[0])
             self._rows = _grown(self._rows, size, self.scan)
             self._input_rows = _grown(self._input_rows, size, self.scan)
+            self._output_rows = _grown(self._output_rows, size, self.scan)
 
     # -- results --------------------------------------------------------------
     @property
     def trace(self) -> Trace:
-        self._decode_input_rows()
-        return Trace(self.names, self._rows[: self.scan])
+        """The scans run so far (views of the rig's arrays: rows already run never change)."""
+        scans = self.scan
+        return Trace(self.names, self._rows[:scans], (replace(self._output_columns, images=self._output_rows[:scans]),
+                                                      replace(self._input_columns, images=self._input_rows[:scans])))
 
     @property
     def plc_inputs(self) -> np.ndarray:
@@ -227,23 +234,13 @@ class Rig:
         row = self._input_rows[max(self.scan - 1, 0)]
         return np.array([read_raw(row, slot.offset, TYPE_CODES[slot.signal.iec_type]) for slot in self.layout.inputs])
 
-    def _decode_input_rows(self) -> None:
-        """Fill the in.* columns of the scans run since the last time (vectorised, per slot)."""
-        start, stop = self._decoded_rows, self.scan
-        if stop <= start:
-            return
-        for first in range(start, stop, _DECODE_CHUNK_ROWS):
-            last = min(first + _DECODE_CHUNK_ROWS, stop)
-            images = self._input_rows[first:last]
-            for column, slot in enumerate(self.layout.inputs, self._first_input_column):
-                self._rows[first:last, column] = slot_values(images, slot)
-        self._decoded_rows = stop
-
     def output(self, name: str) -> float:
-        """A PLC output of the last scan, in engineering units."""
-        for index, slot in enumerate(self.layout.outputs):
+        """A PLC output of the last scan, as its raw image value (0 before the first scan)."""
+        for slot in self.layout.outputs:
             if slot.signal.name.upper() == name.upper():
-                return float(self.plc_outputs[index])
+                if self.scan == 0:
+                    return 0.0
+                return read_raw(self._output_rows[self.scan - 1], slot.offset, TYPE_CODES[slot.signal.iec_type])
         raise KeyError(f"no PLC output {name!r}")
 
     def plant_value(self, name: str) -> float:
@@ -251,11 +248,12 @@ class Rig:
         return float(self.y[self.plant.output_index(name)])
 
 
-def _reserve_trace(widths: tuple[int, int]) -> tuple[np.ndarray, np.ndarray]:
-    """Uninitialised trace arrays (float64 rows, uint8 input images) of the reserved length."""
+def _reserve_trace(columns: int, input_bytes: int, output_bytes: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Uninitialised trace arrays (float64 rows, uint8 input and output images) of the reserved length."""
     for rows in (_RESERVED_TRACE_ROWS, _FALLBACK_TRACE_ROWS):
         try:
-            return np.empty((rows, widths[0])), np.empty((rows, widths[1]), dtype=np.uint8)
+            return (np.empty((rows, columns)), np.empty((rows, input_bytes), dtype=np.uint8),
+                    np.empty((rows, output_bytes), dtype=np.uint8))
         except MemoryError:
             continue
     raise MemoryError("cannot allocate the rig's trace")

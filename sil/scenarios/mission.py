@@ -209,7 +209,7 @@ def _step_checks(trace: Trace, number: int, t_step: float, initial: float, targe
 
 
 def _decimated(trace: Trace) -> Trace:
-    return Trace(trace.names, trace.data[::DECIMATION].copy())
+    return trace.decimated(DECIMATION)
 
 
 SCENARIOS = (

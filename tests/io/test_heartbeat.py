@@ -13,7 +13,7 @@ def test_the_bench_heartbeat_counts_every_scan_and_wraps(fixture_layout):
     write_raw(image, slot.offset, TYPE_CODES["UINT"], 65533.0)
     beats = []
     for _ in range(4):
-        encode_inputs(codec.encode_table, np.zeros(2), image, 0.0)
+        encode_inputs(codec.encode_table, codec.encode_rows, np.zeros(2), image, 0.0)
         beats.append(read_raw(image, slot.offset, TYPE_CODES["UINT"]))
     assert beats == [65534.0, 65535.0, 0.0, 1.0]
     status = fixture_layout.slot("CommStatus")

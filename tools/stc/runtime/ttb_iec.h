@@ -215,12 +215,15 @@ static inline LREAL stc_time_to_real(TIME t)
 
 /* ------------------------------------------------------------------ REAL -> integer */
 /* Round x + 0.5 (or x - 0.5) toward zero, except that an exact tie lands on
- * the even neighbour. */
+ * the even neighbour. "shifted is a whole number" is tested by converting it
+ * there and back (fmod(shifted, 1) == 0 gives the same answer for every
+ * double, NaN and infinities included, at ten times the cost). */
 static inline LINT stc_round_shifted(LREAL shifted)
 {
-    if (fmod(shifted, 1) == 0)
-        return ((LINT)shifted / 2) * 2;
-    return (LINT)shifted;
+    LINT whole = (LINT)shifted;
+    if ((LREAL)whole == shifted)
+        return (whole / 2) * 2;
+    return whole;
 }
 
 static inline LINT stc_real_to_sint(LREAL x)
