@@ -240,14 +240,19 @@ int64_t ttb_now_ns(void) {
     return (int64_t)now.tv_sec * 1000000000LL + now.tv_nsec;
 }
 
-static void sleep_on(uint32_t *word, uint32_t value, int64_t slice_ns) {
+static void sleep_on(ttb_shm_header_t *header, uint32_t *word, uint32_t value, int64_t slice_ns) {
     struct timespec rel;
     rel.tv_sec = (time_t)(slice_ns / 1000000000LL);
     rel.tv_nsec = (long)(slice_ns % 1000000000LL);
 #if defined(__linux__)
+    /* counted before the kernel checks *word: a waker that changed it either sees the count
+     * or the kernel sees the change (both are sequentially consistent) */
+    __atomic_add_fetch(&header->sleepers, 1u, __ATOMIC_SEQ_CST);
     /* not FUTEX_PRIVATE: the word lives in memory shared between processes */
     syscall(SYS_futex, word, FUTEX_WAIT, value, &rel, NULL, 0);
+    __atomic_sub_fetch(&header->sleepers, 1u, __ATOMIC_SEQ_CST);
 #else
+    (void)header;
     (void)word;
     (void)value;
     if (rel.tv_sec == 0 && rel.tv_nsec > 50000L) {
@@ -257,7 +262,7 @@ static void sleep_on(uint32_t *word, uint32_t value, int64_t slice_ns) {
 #endif
 }
 
-int ttb_wait_change(uint32_t *word, uint32_t value, int64_t deadline_ns) {
+int ttb_wait_change(ttb_shm_header_t *header, uint32_t *word, uint32_t value, int64_t deadline_ns) {
     int64_t start = ttb_now_ns(), now = start;
     unsigned spins = 0;
     while (ttb_load(word) == value) {
@@ -269,17 +274,21 @@ int ttb_wait_change(uint32_t *word, uint32_t value, int64_t deadline_ns) {
             }
             if (now - start > TTB_SPIN_NS) {
                 int64_t slice = deadline_ns - now;
-                sleep_on(word, value, slice < TTB_SLEEP_SLICE_NS ? slice : TTB_SLEEP_SLICE_NS);
+                sleep_on(header, word, value, slice < TTB_SLEEP_SLICE_NS ? slice : TTB_SLEEP_SLICE_NS);
             }
         }
     }
     return 0;
 }
 
-void ttb_wake(uint32_t *word) {
+void ttb_wake(ttb_shm_header_t *header, uint32_t *word) {
 #if defined(__linux__)
-    syscall(SYS_futex, word, FUTEX_WAKE, INT_MAX, NULL, NULL, 0);
+    __atomic_thread_fence(__ATOMIC_SEQ_CST); /* the change to *word before the look at the count */
+    if (__atomic_load_n(&header->sleepers, __ATOMIC_SEQ_CST) != 0) {
+        syscall(SYS_futex, word, FUTEX_WAKE, INT_MAX, NULL, NULL, 0);
+    }
 #else
+    (void)header;
     (void)word;
 #endif
 }

@@ -15,6 +15,13 @@
  * (`in_lock`, `out_lock`: odd while being written), so a reader never
  * sees half an image.
  *
+ * What each side writes every scan lives in a cache line of its own, so the
+ * two processes do not invalidate each other's lines more than the
+ * handshake needs. A side about to sleep in the kernel counts itself in
+ * `sleepers` first, and a side that changes a word makes the wake-up system
+ * call only while somebody sleeps: spinning peers exchange a scan without
+ * any system call.
+ *
  * Portable C99 + POSIX; futex waits on Linux, short sleeps elsewhere.
  */
 #ifndef TTB_SHM_H
@@ -24,7 +31,9 @@
 #include <stdint.h>
 
 #define TTB_SHM_MAGIC 0x314D48535F425454ULL /* "TTB_SHM1", little endian */
-#define TTB_SHM_VERSION 1u
+#define TTB_SHM_VERSION 2u
+#define TTB_CACHE_LINE_BYTES 64
+#define TTB_OWN_LINE __attribute__((aligned(TTB_CACHE_LINE_BYTES)))
 #define TTB_SHM_AREA_ALIGN 64u
 #define TTB_SHM_MESSAGE_BYTES 256
 #define TTB_SHM_NAME_PREFIX "/ttb-"
@@ -56,15 +65,18 @@ typedef struct ttb_shm_header {
     uint32_t comm_status_bytes;
     uint32_t stale_after_scans; /* free-running: inputs not refreshed for this long are stale */
     uint32_t stop_request;      /* rig -> PLC: leave */
-    /* futex words and counters */
-    uint32_t in_seq;
-    uint32_t out_seq;
+    /* futex words and counters; written by the rig: */
+    TTB_OWN_LINE uint32_t in_seq;
     uint32_t command; /* ttb_shm_command of request in_seq (lockstep) */
-    uint32_t plc_state;
     uint32_t in_lock;
+    /* written by the soft-PLC: */
+    TTB_OWN_LINE uint32_t out_seq;
     uint32_t out_lock;
+    uint32_t plc_state;
     uint64_t cycle_count;     /* scans run since the last cold start */
     int64_t virtual_time_ns;  /* PLC clock of the next scan */
+    /* written by either side only around a sleep in the kernel: */
+    TTB_OWN_LINE uint32_t sleepers; /* processes waiting in FUTEX_WAIT on a word of this header */
     /* free-running statistics [ns]: period = start-to-start of two scans,
      * jitter = |period - tick| */
     uint64_t stat_scans;
@@ -74,7 +86,7 @@ typedef struct ttb_shm_header {
     int64_t stat_exec_sum_ns;
     int64_t stat_exec_max_ns;
     uint64_t stat_stale_scans;
-    char message[TTB_SHM_MESSAGE_BYTES];
+    TTB_OWN_LINE char message[TTB_SHM_MESSAGE_BYTES];
 } ttb_shm_header_t;
 
 typedef struct ttb_shm {
@@ -116,9 +128,11 @@ void ttb_shm_fill_info(const ttb_shm_header_t *header, int64_t *info);
 uint32_t ttb_load(const uint32_t *word);
 void ttb_store(uint32_t *word, uint32_t value);
 int64_t ttb_now_ns(void);
-/* wait until *word != value or deadline_ns (CLOCK_MONOTONIC) passes; 0 changed, 1 timed out */
-int ttb_wait_change(uint32_t *word, uint32_t value, int64_t deadline_ns);
-void ttb_wake(uint32_t *word);
+/* wait until *word (a word of header) != value or deadline_ns (CLOCK_MONOTONIC) passes;
+ * 0 changed, 1 timed out */
+int ttb_wait_change(ttb_shm_header_t *header, uint32_t *word, uint32_t value, int64_t deadline_ns);
+/* after changing *word: wake whoever sleeps on it (no system call while nobody sleeps) */
+void ttb_wake(ttb_shm_header_t *header, uint32_t *word);
 void ttb_seqlock_write(uint32_t *lock, uint8_t *dst, const uint8_t *src, size_t bytes);
 /* 0: a consistent copy; 1: the writer never finished (died mid-write) */
 int ttb_seqlock_read(uint32_t *lock, uint8_t *dst, const uint8_t *src, size_t bytes);

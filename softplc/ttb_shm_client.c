@@ -2,7 +2,11 @@
  *
  * `ttb_shm_exchange` has the signature of the PLC library's ttb_step, so the
  * rig's compiled loop calls it by address exactly like the in-process scan:
- * it publishes the inputs, wakes the soft-PLC and waits for its answer. A
+ * it publishes the inputs, wakes the soft-PLC and waits for its answer.
+ * `ttb_shm_send` and `ttb_shm_collect` (same signature) are its two halves:
+ * the loop sends, advances the plant (which needs the previous scan's
+ * outputs, not this one's) while the soft-PLC scans on the other core, then
+ * collects. A
  * peer that does not answer within the bound timeout sets the error flag
  * and the call returns (the outputs keep their last values); every later
  * call returns at once until the rig has read the flag and cleared it. The
@@ -90,15 +94,19 @@ static int peer_gone(const ttb_shm_header_t *header) {
     return state == TTB_PLC_REFUSED || state == TTB_PLC_STOPPED || state == TTB_PLC_FAILED;
 }
 
-/* one request of the lockstep handshake: 0, or a ttb_client_error */
-static int32_t request(ttb_shm_t *shm, uint32_t command, int64_t timeout_ns, int64_t *number) {
+/* the first half of a request of the lockstep handshake: its sequence number */
+static uint32_t post(ttb_shm_t *shm, uint32_t command) {
     ttb_shm_header_t *header = shm->header;
     uint32_t sequence = ttb_load(&header->in_seq) + 1u;
-    int64_t deadline = ttb_now_ns() + timeout_ns;
-    *number = sequence;
     ttb_store(&header->command, command);
     ttb_store(&header->in_seq, sequence);
-    ttb_wake(&header->in_seq);
+    ttb_wake(header, &header->in_seq);
+    return sequence;
+}
+
+/* the second half: wait for the answer to `sequence`; 0, or a ttb_client_error */
+static int32_t await_answer(ttb_shm_t *shm, uint32_t sequence, int64_t deadline) {
+    ttb_shm_header_t *header = shm->header;
     for (;;) {
         uint32_t answered = ttb_load(&header->out_seq);
         if (answered == sequence) {
@@ -107,15 +115,26 @@ static int32_t request(ttb_shm_t *shm, uint32_t command, int64_t timeout_ns, int
         if (peer_gone(header)) {
             return TTB_ERR_PEER;
         }
-        if (ttb_wait_change(&header->out_seq, answered, deadline) != 0 && ttb_load(&header->out_seq) != sequence) {
+        if (ttb_wait_change(header, &header->out_seq, answered, deadline) != 0 && ttb_load(&header->out_seq) != sequence) {
             return peer_gone(header) ? TTB_ERR_PEER : TTB_ERR_TIMEOUT;
         }
     }
 }
 
-void ttb_shm_exchange(const uint8_t *in, uint8_t *out) {
-    int64_t number = 0;
-    int32_t result;
+/* one request of the lockstep handshake: 0, or a ttb_client_error */
+static int32_t request(ttb_shm_t *shm, uint32_t command, int64_t timeout_ns, int64_t *number) {
+    int64_t deadline = ttb_now_ns() + timeout_ns;
+    uint32_t sequence = post(shm, command);
+    *number = sequence;
+    return await_answer(shm, sequence, deadline);
+}
+
+static int has_pending; /* a scan was sent and not yet collected */
+static uint32_t pending;  /* its request number */
+static int64_t pending_deadline;
+
+void ttb_shm_send(const uint8_t *in, uint8_t *out) {
+    (void)out;
     if (error_code != TTB_OK) {
         return;
     }
@@ -123,17 +142,36 @@ void ttb_shm_exchange(const uint8_t *in, uint8_t *out) {
         error_code = TTB_ERR_UNBOUND;
         return;
     }
+    pending_deadline = ttb_now_ns() + bound_timeout_ns;
     ttb_seqlock_write(&bound->header->in_lock, bound->input, in, bound->header->input_size);
-    result = request(bound, TTB_CMD_SCAN, bound_timeout_ns, &number);
+    pending = post(bound, TTB_CMD_SCAN);
+    has_pending = 1;
+}
+
+void ttb_shm_collect(const uint8_t *in, uint8_t *out) {
+    uint32_t sequence = pending;
+    int32_t result;
+    (void)in;
+    if (!has_pending || error_code != TTB_OK) {
+        has_pending = 0;
+        return; /* failed already, or nothing sent: the outputs keep their last values */
+    }
+    has_pending = 0;
+    result = await_answer(bound, sequence, pending_deadline);
     if (result != TTB_OK) {
         error_code = result;
-        error_request = number;
+        error_request = sequence;
         return;
     }
     if (ttb_seqlock_read(&bound->header->out_lock, out, bound->output, bound->header->output_size) != 0) {
         error_code = TTB_ERR_PEER;
-        error_request = number;
+        error_request = sequence;
     }
+}
+
+void ttb_shm_exchange(const uint8_t *in, uint8_t *out) {
+    ttb_shm_send(in, out);
+    ttb_shm_collect(in, out);
 }
 
 int32_t ttb_client_request(void *handle, uint32_t command, int64_t timeout_ns) {
@@ -149,7 +187,7 @@ int32_t ttb_client_wait_attached(void *handle, int64_t timeout_ns) {
         if (state != TTB_PLC_ABSENT) {
             return (int32_t)state;
         }
-        if (ttb_wait_change(&shm->header->plc_state, state, deadline) != 0) {
+        if (ttb_wait_change(shm->header, &shm->header->plc_state, state, deadline) != 0) {
             return TTB_PLC_ABSENT;
         }
     }
@@ -158,7 +196,7 @@ int32_t ttb_client_wait_attached(void *handle, int64_t timeout_ns) {
 void ttb_client_request_stop(void *handle) {
     ttb_shm_t *shm = handle;
     ttb_store(&shm->header->stop_request, 1u);
-    ttb_wake(&shm->header->in_seq);
+    ttb_wake(shm->header, &shm->header->in_seq);
 }
 
 int32_t ttb_client_info_count(void) { return TTB_INFO_COUNT; }

@@ -88,8 +88,8 @@ static void set_state(ttb_shm_header_t *header, uint32_t state, const char *mess
         ttb_shm_set_message(header, message);
     }
     ttb_store(&header->plc_state, state);
-    ttb_wake(&header->plc_state);
-    ttb_wake(&header->out_seq); /* a rig waiting for an answer sees the state at once */
+    ttb_wake(header, &header->plc_state);
+    ttb_wake(header, &header->out_seq); /* a rig waiting for an answer sees the state at once */
 }
 
 /* the owner is gone: nobody else will remove the segment */
@@ -120,7 +120,7 @@ static int run_lockstep(ttb_shm_t *shm, const char *name, const ttb_plc_t *plc, 
             set_state(header, TTB_PLC_STOPPED, "stopped on request");
             return 0;
         }
-        if (ttb_wait_change(&header->in_seq, seen, ttb_now_ns() + OWNER_POLL_NS) != 0) {
+        if (ttb_wait_change(header, &header->in_seq, seen, ttb_now_ns() + OWNER_POLL_NS) != 0) {
             if (!owner_alive(header->owner_pid)) {
                 return lost_owner(shm, name);
             }
@@ -151,11 +151,11 @@ static int run_lockstep(ttb_shm_t *shm, const char *name, const ttb_plc_t *plc, 
         } else if (command == TTB_CMD_STOP) {
             set_state(header, TTB_PLC_STOPPED, "stopped on request");
             ttb_store(&header->out_seq, seen);
-            ttb_wake(&header->out_seq);
+            ttb_wake(header, &header->out_seq);
             return 0;
         }
         ttb_store(&header->out_seq, seen);
-        ttb_wake(&header->out_seq);
+        ttb_wake(header, &header->out_seq);
     }
 }
 
@@ -256,7 +256,7 @@ static int run_free(ttb_shm_t *shm, const char *name, const ttb_plc_t *plc, uint
         cycles++;
         ttb_seqlock_write(&header->out_lock, shm->output, out, header->output_size);
         __atomic_add_fetch(&header->out_seq, 1u, __ATOMIC_SEQ_CST);
-        ttb_wake(&header->out_seq);
+        ttb_wake(header, &header->out_seq);
         publish_clock(header, plc, cycles);
         done = ttb_now_ns();
         exec_sum += done - start;

@@ -7,6 +7,9 @@ Per scan k at time t_k = k T:
   3. the plant advances to t_k+1 under the commands of the PREVIOUS scan
      (one period of computation and output delay, as on a fieldbus PLC);
   4. this scan's outputs are decoded into the plant inputs for the next one.
+Since 3 does not need 2's outputs, a PLC in another process (a transport
+with split step addresses) scans while the plant steps: `plc_step_address`
+sends the inputs, `plc_collect_address` (0: none) waits for the outputs.
 One trace row per scan: t_k, the plant outputs and the plant inputs used
 (float64, in `trace`), and the bytes of the input image as the scan read it
 and of the output image it wrote (`input_rows`, `output_rows`: copies of a
@@ -26,23 +29,28 @@ from sil.rig.native import call_plant_output, call_plant_step, call_plc_step
 
 
 @njit(cache=True)
-def run_scans(n_scans, first_scan, period_s, plc_step_address, image_in, image_out, plant_step_address, plant_output_address,
+def run_scans(n_scans, first_scan, period_s, plc_step_address, plc_collect_address, image_in, image_out,
+              plant_step_address, plant_output_address,
               x, u, p, y, encode_table, encode_rows, decode_table, decode_rows, trace, input_rows, output_rows, trace_row,
               plc_halted):
     ny, nu = y.shape[0], u.shape[0]
     for k in range(n_scans):
         t = (first_scan + k) * period_s
-        call_plant_output(plant_output_address, x, u, p, t, y)
-        encode_inputs(encode_table, encode_rows, y, image_in, t)
         row = trace_row + k
+        signals = trace[row, 1:1 + ny]  # the plant writes its outputs straight into the trace row
+        call_plant_output(plant_output_address, x, u, p, t, signals)
+        encode_inputs(encode_table, encode_rows, signals, image_in, t)
         input_rows[row, :] = image_in
         if plc_halted:
             image_out[:] = 0
         else:
             call_plc_step(plc_step_address, image_in.ctypes.data, image_out.ctypes.data)
-        output_rows[row, :] = image_out
         trace[row, 0] = t
-        trace[row, 1:1 + ny] = y
         trace[row, 1 + ny:1 + ny + nu] = u
         call_plant_step(plant_step_address, x, u, p, period_s)
+        if plc_collect_address != 0 and not plc_halted:
+            call_plc_step(plc_collect_address, image_in.ctypes.data, image_out.ctypes.data)
+        output_rows[row, :] = image_out
         decode_outputs(decode_table, decode_rows, image_out, u, t)
+    if n_scans > 0:
+        y[:] = trace[trace_row + n_scans - 1, 1:1 + ny]  # the plant outputs of the last scan

@@ -187,7 +187,9 @@ class Rig:
             return
         self._reserve(self.scan + count)
         codec = self.codec
-        run_scans(count, self.scan, self.period_s, self.transport.step_address, self.transport.input_image,
+        split = self.transport.split_step_addresses
+        step_address, collect_address = split if split is not None else (self.transport.step_address, 0)
+        run_scans(count, self.scan, self.period_s, step_address, collect_address, self.transport.input_image,
                   self.transport.output_image, self.plant.step_c.address, self.plant.output_c.address, self.x, self.u,
                   self.p, self.y, codec.encode_table, codec.encode_rows, codec.decode_table, codec.decode_rows,
                   self._rows, self._input_rows, self._output_rows, self.scan, self.plc_halted)

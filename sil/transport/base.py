@@ -83,6 +83,14 @@ class Transport(ABC):
             self._callback = STEP_FUNCTION(self._scan_from_loop)
         return ctypes.cast(self._callback, ctypes.c_void_p).value
 
+    @property
+    def split_step_addresses(self) -> tuple[int, int] | None:
+        """(send, collect): the two halves of step_address, same signature, for a PLC that scans
+        elsewhere; the rig's loop does its own work between them (the plant's step, which
+        needs the previous scan's outputs). None: step_address runs the scan whole."""
+        self._check_open()
+        return self._native_split_addresses()
+
     def init(self) -> None:
         """Cold start of the PLC: zero images, virtual clock 0."""
         self._check_open()
@@ -135,6 +143,10 @@ class Transport(ABC):
     # -- the hooks of a backend ---------------------------------------------------
     def _native_step_address(self) -> int | None:
         """A C exchange function, if the backend has one (else the Python callback is used)."""
+        return None
+
+    def _native_split_addresses(self) -> tuple[int, int] | None:
+        """The C halves (send, collect) of the exchange, if the backend has them."""
         return None
 
     @abstractmethod

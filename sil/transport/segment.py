@@ -57,6 +57,8 @@ class ClientLibrary:
             raise ImageMismatchError(f"{path} reports {self.lib.ttb_client_info_count()} status values, the rig "
                                      f"reads {len(INFO_FIELDS)}: rebuild the soft-PLC runtime")
         self.exchange_address = ctypes.cast(self.lib.ttb_shm_exchange, ctypes.c_void_p).value
+        self.send_address = ctypes.cast(self.lib.ttb_shm_send, ctypes.c_void_p).value
+        self.collect_address = ctypes.cast(self.lib.ttb_shm_collect, ctypes.c_void_p).value
 
     def _type(self) -> None:
         p, i32, i64, u32, sz = ctypes.c_void_p, ctypes.c_int32, ctypes.c_int64, ctypes.c_uint32, ctypes.c_size_t
@@ -70,6 +72,8 @@ class ClientLibrary:
             "ttb_client_error_request": (i64, []),
             "ttb_client_clear_error": (None, []),
             "ttb_shm_exchange": (None, [p, p]),
+            "ttb_shm_send": (None, [p, p]),
+            "ttb_shm_collect": (None, [p, p]),
             "ttb_client_request": (i32, [p, u32, i64]),
             "ttb_client_wait_attached": (i32, [p, i64]),
             "ttb_client_request_stop": (None, [p]),

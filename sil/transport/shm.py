@@ -134,6 +134,10 @@ class ShmTransport(Transport):
                                  "not scan by scan")
         return self.client.exchange_address
 
+    def _native_split_addresses(self) -> tuple[int, int] | None:
+        self._native_step_address()  # refuses a free-running soft-PLC
+        return self.client.send_address, self.client.collect_address
+
     def _init_internal(self) -> None:
         if self.mode != "lockstep":
             return  # a free-running soft-PLC cold-started when it attached

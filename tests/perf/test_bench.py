@@ -10,7 +10,8 @@ import pytest
 from sil.scenarios import SCENARIOS
 from tools.backends import available_backends
 from tools.cli import main
-from tools.perf.bench import FALLBACK_SCENARIOS, MISSION_SCENARIO, BenchOptions, choose_scenario, run_bench
+from tools.perf.bench import (FALLBACK_SCENARIOS, MISSION_SCENARIO, BenchOptions, choose_scenario, format_table,
+                              run_bench)
 
 SCENARIO = "position-step"  # 2.4 s of virtual time
 
@@ -18,8 +19,8 @@ SCENARIO = "position-step"  # 2.4 s of virtual time
 @pytest.fixture(scope="module")
 def document() -> dict:
     messages: list[str] = []
-    options = BenchOptions(scenario=SCENARIO, transports=("inproc", "shm"), repeats=1, baseline_window_s=0.05,
-                           say=messages.append)
+    options = BenchOptions(scenario=SCENARIO, transports=("inproc", "shm"), repeats=1, closed_loop_runs=2,
+                           baseline_window_s=0.05, say=messages.append)
     result = run_bench(options)
     result["messages"] = messages
     return result
@@ -37,6 +38,15 @@ def test_every_figure_is_there_and_positive(document):
     assert document["baseline_window_s"] == pytest.approx(0.05)
     assert "solve_ivp" in document["baseline_scenario"]
     assert {g["key"] for g in document["goals"]} >= {"rtf_closed_loop_inproc", "plc_scan_us"}
+
+
+def test_closed_loops_report_the_best_and_the_first_run(document):
+    for transport in ("inproc", "shm"):
+        walls = document[f"wall_closed_loop_{transport}_runs_s"]
+        assert len(walls) == 2 and all(w > 0.0 for w in walls), transport
+        assert document[f"rtf_closed_loop_{transport}"] == pytest.approx(document["simulated_s"] / min(walls))
+        assert document[f"rtf_closed_loop_{transport}_first"] == pytest.approx(document["simulated_s"] / walls[0])
+    assert "best of 2; first run" in format_table(document)
 
 
 def test_replays_reproduce_the_run(document):

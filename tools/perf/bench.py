@@ -13,6 +13,13 @@ same process, side by side, as simulated seconds per wall second:
     rtf_closed_loop_inproc   the scenario, PLC in this process
     rtf_closed_loop_shm      the scenario, PLC in a soft-PLC process (shared memory)
     rtf_closed_loop_can      the scenario, the image over a virtual CAN bus
+
+A closed loop is played `closed_loop_runs` times in a row (CAN once: it
+runs python-can in Python every scan) and its figure is the best run, the
+steady state of a process that runs scenario after scenario (a sweep
+worker, the test suite); `*_first` is the process's first run, which also
+pays for the first touch of its trace memory (on a virtual machine that
+backs guest memory lazily, about 1 ms per MB).
     rtf_baseline             the straightforward baseline (sil/baseline.py):
                              solve_ivp per scan, controllers in plain Python,
                              over the scenario's first baseline_window_s
@@ -53,6 +60,8 @@ MISSION_SCENARIO = "mission"
 FALLBACK_SCENARIOS = ("tensioning", "centering-step")
 TRANSPORTS = ("inproc", "shm", "can")
 DEFAULT_REPEATS = 5  # replays: the least of these is the machine's own figure
+DEFAULT_CLOSED_LOOP_RUNS = 3  # the scenario in a row per transport (CAN: once)
+SINGLE_RUN_TRANSPORTS = ("can",)
 DEFAULT_BASELINE_WINDOW_S = 3.0  # power-up, then 2.5 s of the tensioning approach
 RIG_SEED = 1  # bench_rig's default seed: the plant replay starts its noise from it
 # goals of the issue: (key, comparison, value, what)
@@ -70,6 +79,7 @@ class BenchOptions:
     backend: str | None = None  # the closed loops' backend (default: the build default)
     transports: tuple[str, ...] = TRANSPORTS
     repeats: int = DEFAULT_REPEATS
+    closed_loop_runs: int = DEFAULT_CLOSED_LOOP_RUNS
     baseline_window_s: float = DEFAULT_BASELINE_WINDOW_S
     say: Callable[[str], None] = field(default=lambda text: print(text, file=sys.stderr))
 
@@ -99,15 +109,15 @@ def run_bench(options: BenchOptions) -> dict:
     rigs: list[Rig] = []
     with observing_rigs(rigs.append):  # the rigs' own full-rate traces (a scenario may return a decimated one)
         result, wall = _timed_run(scenario, plc)
+    walls = [wall] + [_timed_run(scenario, plc)[1] for _ in range(max(1, options.closed_loop_runs) - 1)]
     if not rigs:
         raise ConfigurationError(f"scenario {scenario.name!r} runs no rig: nothing to measure")
     period_s = plc.tick_ns * 1e-9
     simulated = sum(rig.scan for rig in rigs) * period_s
     trace = max(rigs, key=lambda rig: rig.scan).trace  # the replays use the longest rig's run
     document.update(simulated_s=simulated, trace_columns=len(trace.names) + 1, rigs=len(rigs),
-                    replayed_s=len(trace) * period_s, scenario_passed_inproc=result.passed,
-                    wall_closed_loop_inproc_s=wall)
-    document["rtf_closed_loop_inproc"] = simulated / wall
+                    replayed_s=len(trace) * period_s, scenario_passed_inproc=result.passed)
+    document.update(_closed_loop_figures("inproc", simulated, walls))
 
     images = images_from_trace(trace, built.layout)
     for backend in available_backends():
@@ -126,7 +136,8 @@ def run_bench(options: BenchOptions) -> dict:
         if transport == "inproc":
             continue
         say(f"closed loop over {transport} ...")
-        document.update(_closed_loop_through(transport, scenario, built, simulated))
+        runs = 1 if transport in SINGLE_RUN_TRANSPORTS else options.closed_loop_runs
+        document.update(_closed_loop_through(transport, scenario, built, simulated, runs))
 
     say(f"baseline: solve_ivp per scan over {options.baseline_window_s:g} s ...")
     document.update(_baseline(options.baseline_window_s, scenario.name))
@@ -213,17 +224,26 @@ def _plant_alone(trace, period_s: float, repeats: int) -> tuple[float, bool]:
     return best, exact
 
 
-def _closed_loop_through(transport: str, scenario: Scenario, built, simulated_s: float) -> dict:
+def _closed_loop_through(transport: str, scenario: Scenario, built, simulated_s: float, runs: int) -> dict:
     from tools.iomap.runtime import open_plc  # builds the soft-PLC runtime when needed
 
     options = {"interface": "virtual"} if transport == "can" else {}
     plc = open_plc(transport, built, **options)
+    walls = []
     try:
-        result, wall = _timed_run(scenario, plc)
+        for _ in range(max(1, runs)):
+            result, wall = _timed_run(scenario, plc)
+            walls.append(wall)
     finally:
         plc.close()
-    return {f"rtf_closed_loop_{transport}": simulated_s / wall, f"wall_closed_loop_{transport}_s": wall,
-            f"scenario_passed_{transport}": result.passed}
+    return {**_closed_loop_figures(transport, simulated_s, walls), f"scenario_passed_{transport}": result.passed}
+
+
+def _closed_loop_figures(transport: str, simulated_s: float, walls: list[float]) -> dict:
+    """The best run's real-time factor, the first run's, and every run's wall time."""
+    return {f"rtf_closed_loop_{transport}": simulated_s / min(walls),
+            f"rtf_closed_loop_{transport}_first": simulated_s / walls[0],
+            f"wall_closed_loop_{transport}_s": min(walls), f"wall_closed_loop_{transport}_runs_s": walls}
 
 
 def _baseline(window_s: float, scenario_name: str) -> dict:
@@ -277,7 +297,9 @@ def format_table(document: dict) -> str:
             continue
         rtf = document[key]
         per_scan = document[ns_key] if ns_key else 1e6 / rtf
-        lines.append(f"  {label:34s} {rtf:12.1f} {_duration(per_scan):>12s}")
+        runs = len(document.get(f"wall_{key[len('rtf_'):]}_runs_s", ()))
+        note = f"  best of {runs}; first run {document[key + '_first']:.1f}" if runs > 1 else ""
+        lines.append(f"  {label:34s} {rtf:12.1f} {_duration(per_scan):>12s}{note}")
     lines.append(f"  in-process / baseline: {document['ratio_inproc_to_baseline']:.0f}x "
                  f"(baseline over {document['baseline_window_s']:g} s of the scenario's start)")
     for goal in document["goals"]:

@@ -13,7 +13,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def _register_bench(subparsers: argparse._SubParsersAction) -> None:
-    from tools.perf.bench import DEFAULT_BASELINE_WINDOW_S, DEFAULT_REPEATS, TRANSPORTS
+    from tools.perf.bench import DEFAULT_BASELINE_WINDOW_S, DEFAULT_CLOSED_LOOP_RUNS, DEFAULT_REPEATS, TRANSPORTS
 
     parser = subparsers.add_parser(
         "bench", help="real-time factors of the PLC scan, the plant, the closed loop (in-process, shm, CAN) "
@@ -24,6 +24,9 @@ def _register_bench(subparsers: argparse._SubParsersAction) -> None:
                         help=f"closed loops to run, comma-separated (default: {','.join(TRANSPORTS)})")
     parser.add_argument("--repeats", type=int, default=DEFAULT_REPEATS,
                         help=f"replays of the PLC and of the plant, the best counts (default {DEFAULT_REPEATS})")
+    parser.add_argument("--closed-loop-runs", type=int, default=DEFAULT_CLOSED_LOOP_RUNS,
+                        help="runs of the scenario in a row per closed loop, the best counts; the first is printed "
+                             f"beside it (default {DEFAULT_CLOSED_LOOP_RUNS}; CAN runs once)")
     parser.add_argument("--baseline-window-s", type=float, default=DEFAULT_BASELINE_WINDOW_S,
                         help=f"simulated seconds the baseline runs (default {DEFAULT_BASELINE_WINDOW_S:g})")
     parser.add_argument("--json", metavar="FILE", help="write the figures as JSON (- for stdout)")
@@ -38,7 +41,11 @@ def _bench(args: argparse.Namespace) -> int:
     unknown = [t for t in transports if t not in TRANSPORTS]
     if unknown:
         raise ConfigurationError(f"unknown transport(s) {', '.join(unknown)}; valid: {', '.join(TRANSPORTS)}")
-    document = run_bench(BenchOptions(args.scenario, args.backend, transports, args.repeats, args.baseline_window_s))
+    if args.repeats < 1 or args.closed_loop_runs < 1:
+        raise ConfigurationError("--repeats and --closed-loop-runs count runs: at least 1")
+    document = run_bench(BenchOptions(scenario=args.scenario, backend=args.backend, transports=transports,
+                                      repeats=args.repeats, closed_loop_runs=args.closed_loop_runs,
+                                      baseline_window_s=args.baseline_window_s))
     print(format_table(document), file=sys.stderr if args.json == "-" else sys.stdout)
     if args.json:
         write_json(document, args.json)
