@@ -28,6 +28,14 @@ from sil.io.codec import decode_outputs, encode_inputs
 from sil.rig.native import call_plant_output, call_plant_step, call_plc_step
 
 
+@njit(cache=True, inline="always")
+def _copy(destination, source):
+    """destination[:] = source as a plain loop: numba's slice assignment handles broadcasting
+    and overlap in general and costs about 30 ns for a row of 80 bytes, this loop about 7."""
+    for j in range(source.shape[0]):
+        destination[j] = source[j]
+
+
 @njit(cache=True)
 def run_scans(n_scans, first_scan, period_s, plc_step_address, plc_collect_address, image_in, image_out,
               plant_step_address, plant_output_address,
@@ -40,17 +48,17 @@ def run_scans(n_scans, first_scan, period_s, plc_step_address, plc_collect_addre
         signals = trace[row, 1:1 + ny]  # the plant writes its outputs straight into the trace row
         call_plant_output(plant_output_address, x, u, p, t, signals)
         encode_inputs(encode_table, encode_rows, signals, image_in, t)
-        input_rows[row, :] = image_in
+        _copy(input_rows[row], image_in)
         if plc_halted:
             image_out[:] = 0
         else:
             call_plc_step(plc_step_address, image_in.ctypes.data, image_out.ctypes.data)
         trace[row, 0] = t
-        trace[row, 1 + ny:1 + ny + nu] = u
+        _copy(trace[row, 1 + ny:1 + ny + nu], u)
         call_plant_step(plant_step_address, x, u, p, period_s)
         if plc_collect_address != 0 and not plc_halted:
             call_plc_step(plc_collect_address, image_in.ctypes.data, image_out.ctypes.data)
-        output_rows[row, :] = image_out
+        _copy(output_rows[row], image_out)
         decode_outputs(decode_table, decode_rows, image_out, u, t)
     if n_scans > 0:
         y[:] = trace[trace_row + n_scans - 1, 1:1 + ny]  # the plant outputs of the last scan
