@@ -5,6 +5,7 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <limits.h>
+#include <sched.h>
 #include <stdio.h>
 #include <string.h>
 #include <sys/mman.h>
@@ -18,6 +19,8 @@
 #endif
 
 #define TTB_SPIN_NS 30000LL        /* spin this long before sleeping: a scan is microseconds */
+#define TTB_YIELD_NS 3000LL        /* past this, yield the core while spinning: on a busy machine the
+                                      peer may be waiting for this very core */
 #define TTB_SLEEP_SLICE_NS 10000000LL /* longest single sleep while waiting */
 #define TTB_SEQLOCK_PATIENCE_NS 1000000LL /* a copy of a few hundred bytes takes well under this */
 
@@ -275,6 +278,8 @@ int ttb_wait_change(ttb_shm_header_t *header, uint32_t *word, uint32_t value, in
             if (now - start > TTB_SPIN_NS) {
                 int64_t slice = deadline_ns - now;
                 sleep_on(header, word, value, slice < TTB_SLEEP_SLICE_NS ? slice : TTB_SLEEP_SLICE_NS);
+            } else if (now - start > TTB_YIELD_NS) {
+                sched_yield();
             }
         }
     }
