@@ -29,9 +29,9 @@ def bulk_modulus(p, pressure_pa):
 
 
 @njit(cache=True, inline="always")
-def pressure_rate(p, pressure_pa, volume_m3, net_inflow_m3_s):
-    """dp/dt of a chamber [Pa/s]; zero when cavitating and still emptying."""
-    rate = bulk_modulus(p, pressure_pa) / volume_m3 * net_inflow_m3_s
+def pressure_rate(p, pressure_pa, inv_volume_m3, net_inflow_m3_s):
+    """dp/dt of a chamber [Pa/s] from 1/V; zero when cavitating and still emptying."""
+    rate = bulk_modulus(p, pressure_pa) * inv_volume_m3 * net_inflow_m3_s
     if pressure_pa <= p[P_CAV_PA] and rate < 0.0:
         return 0.0
     return rate

@@ -111,10 +111,12 @@ OUTPUTS = (
  Y_TYRE_LONG, Y_TYRE_LAT, Y_LAT_GRIP, Y_LAT_SLIP, Y_LONG_GRIP_RATIO, Y_RUN_OFF, Y_BELT_STRESS, Y_PIN_EXT, Y_PIN_INT,
  Y_VOL_UP_EXT, Y_VOL_DW_EXT, Y_VOL_UP_INT, Y_VOL_DW_INT, Y_SUBSTEPS) = range(len(OUTPUTS))
 
-# LLVM's value-safe fast-math subset for the hot kernels (fused multiply-add, reciprocals,
-# reassociation): about 12 % faster; no nnan/ninf, so NaN and inf keep their IEEE meaning
-HOT_MATH = {"contract", "arcp", "reassoc", "nsz"}
-_PA_PER_BAR = 1.0e5
+# LLVM's value-safe fast-math subset for step (fused multiply-add, reciprocals): no nnan/ninf, so
+# NaN and inf keep their IEEE meaning. No reassoc: how LLVM reassociates depends on the code around,
+# and the rig's C entry and a direct call must compute the same plant to the bit. output() has none:
+# it is inlined into its callers, where even the choice of fused multiply-adds would vary.
+HOT_MATH = {"contract", "arcp", "nsz"}
+_BAR_PER_PA = 1.0e-5
 _KM_H_PER_M_S = 3.6
 _MAX_SUBSTEPS = 64  # a bound on the adaptive count (reached only by absurd parameter sets)
 NO_GRIP_RATIO = 1.0e6  # longitudinal_grip_ratio reported when a tyre force meets a slack belt
@@ -137,8 +139,10 @@ def _actuator_rates(p, base, pos, vel, p_up, p_dw, spool, f_belt, command, lock,
         d_vel = (active - friction_force(p, base, vel, active)) * p[base + A_INV_MASS]
     v_up = p[base + A_VDEAD_UP] + area_up * pos
     v_dw = p[base + A_VDEAD_DW] + area_dw * (p[base + A_STROKE] - pos)
-    d_up = pressure_rate(p, p_up, v_up, q_up - area_up * vel)
-    d_dw = pressure_rate(p, p_dw, v_dw, q_dw + area_dw * vel)
+    # one division for both chambers, early: it would otherwise end each rate's dependency chain
+    inv_both = 1.0 / (v_up * v_dw)
+    d_up = pressure_rate(p, p_up, v_dw * inv_both, q_up - area_up * vel)
+    d_dw = pressure_rate(p, p_dw, v_up * inv_both, q_dw + area_dw * vel)
     return vel, d_vel, d_up, d_dw, d_spool, q_up, q_dw
 
 
@@ -188,20 +192,47 @@ def _clamp_cavitation(p, pressure, flag, count):
 @njit(cache=True, inline="always")
 def _rk4(p, e, i, h, cmd_e, cmd_i, lock_e, lock_i, pinned_e, pinned_i):
     """One classical RK4 step of both actuators from (e, i): their new 5-states plus the
-    volumes that flowed into each chamber during it. The four stages run as a loop
-    around one call of the rates, so the model is inlined once, not four times."""
+    volumes that flowed into each chamber during it, and per actuator the weighted rate
+    sum with the first and last stage's rates (what `_dense` needs). The four stages run
+    as a loop around one call of the rates, so the model is inlined once, not four times."""
     acc_e = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     acc_i = acc_e
+    first_e, first_i = acc_e, acc_e
+    k_e, k_i = acc_e, acc_e
     se, si = e, i
     for stage in range(4):
         k_e, k_i = _rates(p, se, si, cmd_e, cmd_i, lock_e, lock_i, pinned_e, pinned_i)
+        if stage == 0:
+            first_e, first_i = k_e, k_i
         weight = 1.0 if stage == 0 or stage == 3 else 2.0
         acc_e = _accumulate(acc_e, k_e, weight)
         acc_i = _accumulate(acc_i, k_i, weight)
         advance = h if stage == 2 else 0.5 * h  # the next stage's point (unused after the last)
         se = _stage(e, k_e, advance)
         si = _stage(i, k_i, advance)
-    return _combine(e, acc_e, h / 6.0), _combine(i, acc_i, h / 6.0)
+    return (_combine(e, acc_e, h / 6.0), _combine(i, acc_i, h / 6.0),
+            (acc_e, first_e, k_e), (acc_i, first_i, k_i))
+
+
+@njit(cache=True, inline="always")
+def _dense(s, stages, h, theta):
+    """The RK4 step from s at the fraction theta of its length h (its continuous extension
+    of order 3, from the stage rates: k1 and k4, and k2 + k3 out of the weighted sum);
+    returns a step result as `_combine` does (5-state and the volumes flowed so far)."""
+    acc, k1, k4 = stages
+    t2 = theta * theta
+    t3 = t2 * theta
+    b1 = h * (theta - 1.5 * t2 + t3 * (2.0 / 3.0))
+    b23 = h * 0.5 * (t2 - t3 * (2.0 / 3.0))  # the weight of k2 and of k3, halved: k2 + k3 = acc - k1 - k4 over 2
+    b4 = h * (t3 * (2.0 / 3.0) - 0.5 * t2)
+    d = (b1 * k1[0] + b23 * (acc[0] - k1[0] - k4[0]) + b4 * k4[0],
+         b1 * k1[1] + b23 * (acc[1] - k1[1] - k4[1]) + b4 * k4[1],
+         b1 * k1[2] + b23 * (acc[2] - k1[2] - k4[2]) + b4 * k4[2],
+         b1 * k1[3] + b23 * (acc[3] - k1[3] - k4[3]) + b4 * k4[3],
+         b1 * k1[4] + b23 * (acc[4] - k1[4] - k4[4]) + b4 * k4[4],
+         b1 * k1[5] + b23 * (acc[5] - k1[5] - k4[5]) + b4 * k4[5],
+         b1 * k1[6] + b23 * (acc[6] - k1[6] - k4[6]) + b4 * k4[6])
+    return s[0] + d[0], s[1] + d[1], s[2] + d[2], s[3] + d[3], s[4] + d[4], d[5], d[6]
 
 
 @njit(cache=True, inline="always")
@@ -235,47 +266,50 @@ def _store(x, p, xb, base, pin_index, flag_index, new, pin):
     x[xb + XA_VOL_DW] += new[6]
 
 
-@njit(cache=True, fastmath=HOT_MATH)
+@njit(cache=True, fastmath=HOT_MATH, inline="always")
 def _substep(x, p, h, cmd_e, cmd_i, lock_e, lock_i):
     """One RK4 step of the fast part with its pins (friction, stops) and cavitation.
 
     When a pin changes within the step (piston released, stopping, reaching a
-    stop) the step is redone in two parts split at the interpolated event
-    time, so that the event's timing error is O(h^2), not O(h). The parts run
-    through one RK4 call site (a short loop), so the model is compiled once."""
+    stop) the step is split at the event time interpolated between its ends,
+    so that the event's timing error is O(h^2), not O(h): the state at the
+    event comes from the step's continuous extension (no new evaluations),
+    the pin switches there, and the rest of the step is integrated anew. Both
+    RK4 steps run through one call site (a short loop), so the model is
+    compiled once."""
     pin_e, pin_i = x[X_PIN_EXT], x[X_PIN_INT]
     e = _load(x, X_EXT)
     i = _load(x, X_INT)
     fe0, fi0 = x[X_FBELT_EXT], x[X_FBELT_INT]
     stroke_e, stroke_i = p[P_ACT_EXT + A_STROKE], p[P_ACT_INT + A_STROKE]
-    part = 0  # 0: the whole step, 1: up to an event, 2: the rest after it
+    after_event = False
     span = h
-    theta = 1.0
     while True:
-        new_e, new_i = _rk4(p, e, i, span, cmd_e, cmd_i, lock_e, lock_i, pin_e != PIN_FREE, pin_i != PIN_FREE)
+        new_e, new_i, stages_e, stages_i = _rk4(p, e, i, span, cmd_e, cmd_i, lock_e, lock_i, pin_e != PIN_FREE,
+                                                pin_i != PIN_FREE)
         f_e, f_i = belt_forces(p, new_e[0], new_i[0])
-        if part == 0:
-            theta_e, event_e = event_fraction(p, P_ACT_EXT, pin_e, stroke_e, e[0], e[1], _active(p, P_ACT_EXT, e, fe0),
-                                              new_e[0], new_e[1], _active(p, P_ACT_EXT, new_e, f_e))
-            theta_i, event_i = event_fraction(p, P_ACT_INT, pin_i, stroke_i, i[0], i[1], _active(p, P_ACT_INT, i, fi0),
-                                              new_i[0], new_i[1], _active(p, P_ACT_INT, new_i, f_i))
-            theta = min(theta_e, theta_i)
-            if theta >= 1.0:
-                break
-            part, span = 1, theta * h  # redo up to the event
-        elif part == 1:
-            # at the event: switch the pin that changes there, store, integrate the rest
-            if theta_e == theta:
-                pin_e = pin_at_event(p, P_ACT_EXT, event_e, _active(p, P_ACT_EXT, new_e, f_e))
-            if theta_i == theta:
-                pin_i = pin_at_event(p, P_ACT_INT, event_i, _active(p, P_ACT_INT, new_i, f_i))
-            _store(x, p, X_EXT, P_ACT_EXT, X_PIN_EXT, X_CAV_FLAGS, new_e, pin_e)
-            _store(x, p, X_INT, P_ACT_INT, X_PIN_INT, X_CAV_FLAGS + 2, new_i, pin_i)
-            e = _load(x, X_EXT)
-            i = _load(x, X_INT)
-            part, span = 2, (1.0 - theta) * h
-        else:
+        if after_event:
             break
+        theta_e, event_e = event_fraction(p, P_ACT_EXT, pin_e, stroke_e, e[0], e[1], _active(p, P_ACT_EXT, e, fe0),
+                                          new_e[0], new_e[1], _active(p, P_ACT_EXT, new_e, f_e))
+        theta_i, event_i = event_fraction(p, P_ACT_INT, pin_i, stroke_i, i[0], i[1], _active(p, P_ACT_INT, i, fi0),
+                                          new_i[0], new_i[1], _active(p, P_ACT_INT, new_i, f_i))
+        theta = min(theta_e, theta_i)
+        if theta >= 1.0:
+            break
+        # at the event: switch the pin that changes there, store, integrate the rest
+        at_e = _dense(e, stages_e, h, theta)
+        at_i = _dense(i, stages_i, h, theta)
+        f_e, f_i = belt_forces(p, at_e[0], at_i[0])
+        if theta_e == theta:
+            pin_e = pin_at_event(p, P_ACT_EXT, event_e, _active(p, P_ACT_EXT, at_e, f_e))
+        if theta_i == theta:
+            pin_i = pin_at_event(p, P_ACT_INT, event_i, _active(p, P_ACT_INT, at_i, f_i))
+        _store(x, p, X_EXT, P_ACT_EXT, X_PIN_EXT, X_CAV_FLAGS, at_e, pin_e)
+        _store(x, p, X_INT, P_ACT_INT, X_PIN_INT, X_CAV_FLAGS + 2, at_i, pin_i)
+        e = _load(x, X_EXT)
+        i = _load(x, X_INT)
+        after_event, span = True, (1.0 - theta) * h
     # the pins at the end of the step (an event missed by the split is caught here)
     pin_e = next_pin(p, P_ACT_EXT, pin_e, new_e[0], stroke_e, new_e[1], e[1], _active(p, P_ACT_EXT, new_e, f_e))
     pin_i = next_pin(p, P_ACT_INT, pin_i, new_i[0], stroke_i, new_i[1], i[1], _active(p, P_ACT_INT, new_i, f_i))
@@ -314,7 +348,7 @@ def _substep_count(x, p, dt_s, cmd_e, cmd_i, lock_e, lock_i):
 
 
 # ----------------------------------------------------------------------------- slow part
-@njit(cache=True, fastmath=HOT_MATH)
+@njit(cache=True, fastmath=HOT_MATH, inline="always")
 def _slow_update(x, u, p, dt_s):
     """Drive, belt travel and lateral motion, once per scan; caches the output-side values."""
     if u[U_TYRE_SLIP_DEG] != x[X_SLIP_ANGLE_DEG]:  # trigonometry only when the angle changes
@@ -365,7 +399,11 @@ def _slow_update(x, u, p, dt_s):
 
 
 # ----------------------------------------------------------------------------- kernels
-@njit(cache=True)
+# No reference-counting runtime: step allocates nothing (an allocation would not compile), and
+# with it numba keeps reference-count calls on the array arguments of the inlined helpers, which
+# the optimiser cannot remove and which spill every live register (about 20 % of a scan).
+# error_model="numpy": no division-by-zero checks (IEEE results instead of an exception).
+@njit(cache=True, fastmath=HOT_MATH, error_model="numpy", _nrt=False)
 def step(x, u, p, dt_s):
     """Advance the plant by one scan of dt_s seconds (in place)."""
     cmd_e = u[U_VALVE_EXT]
@@ -373,7 +411,7 @@ def step(x, u, p, dt_s):
     lock_e = u[U_LOCK_EXT]
     lock_i = u[U_LOCK_INT]
     n = _substep_count(x, p, dt_s, cmd_e, cmd_i, lock_e, lock_i)
-    h = dt_s / n
+    h = dt_s if n == 1 else dt_s / n  # the division would head the step's dependency chain
     for _ in range(n):
         _substep(x, p, h, cmd_e, cmd_i, lock_e, lock_i)
     x[X_SUBSTEPS_USED] = n
@@ -396,7 +434,7 @@ def refresh(x, u, p):
     x[X_DRV_INTEGRAL], x[X_DRV_REFERENCE], x[X_DRV_TORQUE] = integral, reference, torque
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", inline="always")
 def output(x, u, p, t_s, y):
     """Write the plant's signals into y (see OUTPUTS; pressures gauge, bar)."""
     atm = p[P_ATM_PA]
@@ -406,10 +444,10 @@ def output(x, u, p, t_s, y):
     y[Y_POS_INT] = 1e3 * pos_i
     y[Y_VEL_EXT] = 1e3 * x[X_EXT + XA_VEL]
     y[Y_VEL_INT] = 1e3 * x[X_INT + XA_VEL]
-    y[Y_PUP_EXT] = (x[X_EXT + XA_PUP] - atm) / _PA_PER_BAR
-    y[Y_PDW_EXT] = (x[X_EXT + XA_PDW] - atm) / _PA_PER_BAR
-    y[Y_PUP_INT] = (x[X_INT + XA_PUP] - atm) / _PA_PER_BAR
-    y[Y_PDW_INT] = (x[X_INT + XA_PDW] - atm) / _PA_PER_BAR
+    y[Y_PUP_EXT] = (x[X_EXT + XA_PUP] - atm) * _BAR_PER_PA
+    y[Y_PDW_EXT] = (x[X_EXT + XA_PDW] - atm) * _BAR_PER_PA
+    y[Y_PUP_INT] = (x[X_INT + XA_PUP] - atm) * _BAR_PER_PA
+    y[Y_PDW_INT] = (x[X_INT + XA_PDW] - atm) * _BAR_PER_PA
     y[Y_FBELT_EXT] = x[X_FBELT_EXT]
     y[Y_FBELT_INT] = x[X_FBELT_INT]
     eta = x[X_ETA]

@@ -315,7 +315,8 @@ P_QTAB_MAX_RATIO = 56  # max of q(x)/x over the characteristic (bounds the flow 
 P_BELT_SIGMA_B = 57  # bending stress on the rollers [MPa]
 P_BELT_RHO = 58  # kg/m^3 (centrifugal stress rho v^2)
 P_EDGE_STRESS = 59  # tight-side stress per m of stretch at a belt edge [MPa/m] = E / (2 l), l = E t L / K
-P_ACT_EXT = 60  # start of the external actuator's block
+P_VALVE_INV_TR = 60  # 1/Pa, 1 / P_VALVE_TR (the orifice law's cubic multiplies, not divides)
+P_ACT_EXT = 61  # start of the external actuator's block
 # actuator block (offsets from P_ACT_EXT / P_ACT_INT)
 A_AREA_UP = 0  # m^2
 A_AREA_DW = 1  # m^2
@@ -374,6 +375,7 @@ def to_vector(params: PlantParams) -> np.ndarray:
         P_VALVE_K: vt.rated_flow_l_min * LITRE_PER_MIN_M3_S / math.sqrt(vt.rated_pressure_drop_bar * BAR_PA),
         P_VALVE_TR: vt.laminar_transition_bar * BAR_PA,
         P_VALVE_SQRT_TR: math.sqrt(vt.laminar_transition_bar * BAR_PA),
+        P_VALVE_INV_TR: 1.0 / (vt.laminar_transition_bar * BAR_PA),
         P_LEAK_BAND_INV: 1.0 / vt.leakage_band_pct,
         P_QTAB_START: float(QTAB_START),
         P_QTAB_N: float(q_table.size),

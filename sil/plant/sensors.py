@@ -58,7 +58,7 @@ def _splitmix64(z):
     return z ^ (z >> np.uint64(31))
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def draw_noise(p, x, start):
     """Fresh unit-variance samples for this scan. One draw of numba's generator
     (seeded by `seed_plant`) is expanded by splitmix64 into 12 random bits per

@@ -28,8 +28,8 @@ import math
 from numba import njit
 
 from sil.plant.params import (A_GAIN_A, A_GAIN_B, A_LEAK_G, A_OFFSET, CHARACTERISTIC_POINTS, P_LEAK_BAND_INV,
-                              P_QTAB_INV_STEP, P_SUPPLY_PA, P_TANK_PA, P_VALVE_K, P_VALVE_OMEGA, P_VALVE_SQRT_TR,
-                              P_VALVE_TR, QTAB_START)
+                              P_QTAB_INV_STEP, P_SUPPLY_PA, P_TANK_PA, P_VALVE_K, P_VALVE_OMEGA, P_VALVE_INV_TR,
+                              P_VALVE_SQRT_TR, P_VALVE_TR, QTAB_START)
 
 COMMAND_LIMIT_PCT = 100.0  # +-10 V: the valve electronics saturate there
 
@@ -55,11 +55,10 @@ def orifice_root(p, dp):
     """sqrt(|dp|) with the sign of dp; below the transition dp_tr a cubic that joins
     it with equal value and slope and stays finite at dp = 0 (laminar flow)."""
     a = abs(dp)
-    tr = p[P_VALVE_TR]
-    if a >= tr:
+    if a >= p[P_VALVE_TR]:
         r = math.sqrt(a)
     else:
-        z = a / tr
+        z = a * p[P_VALVE_INV_TR]
         r = p[P_VALVE_SQRT_TR] * z * (1.25 - 0.25 * z * z)
     return r if dp >= 0.0 else -r
 
