@@ -189,10 +189,11 @@ class Rig:
         codec = self.codec
         split = self.transport.split_step_addresses
         step_address, collect_address = split if split is not None else (self.transport.step_address, 0)
-        run_scans(count, self.scan, self.period_s, step_address, collect_address, self.transport.input_image,
-                  self.transport.output_image, self.plant.step_c.address, self.plant.output_c.address, self.x, self.u,
-                  self.p, self.y, codec.encode_table, codec.encode_rows, codec.decode_table, codec.decode_rows,
-                  self._rows, self._input_rows, self._output_rows, self.scan, self.plc_halted)
+        with self.transport.scanning():
+            run_scans(count, self.scan, self.period_s, step_address, collect_address, self.transport.input_image,
+                      self.transport.output_image, self.plant.step_c.address, self.plant.output_c.address, self.x,
+                      self.u, self.p, self.y, codec.encode_table, codec.encode_rows, codec.decode_table,
+                      codec.decode_rows, self._rows, self._input_rows, self._output_rows, self.scan, self.plc_halted)
         self.scan += count
         if self._stream is not None and self.scan - self._streamed >= _STREAM_ROWS:
             self.flush_trace()

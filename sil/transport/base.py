@@ -20,6 +20,7 @@ from __future__ import annotations
 import ctypes
 import weakref
 from abc import ABC, abstractmethod
+from contextlib import AbstractContextManager, nullcontext
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -90,6 +91,11 @@ class Transport(ABC):
         needs the previous scan's outputs). None: step_address runs the scan whole."""
         self._check_open()
         return self._native_split_addresses()
+
+    def scanning(self) -> AbstractContextManager:
+        """The context a block of scans of the compiled loop runs in (a lockstep soft-PLC keeps
+        the rig's thread and itself on two cores there)."""
+        return nullcontext()
 
     def init(self) -> None:
         """Cold start of the PLC: zero images, virtual clock 0."""

@@ -30,6 +30,7 @@ import numpy as np
 
 from sil.errors import ConfigurationError, ImageMismatchError, PeerLostError, TransportError
 from sil.io import ImageLayout
+from sil.transport.affinity import CorePair
 from sil.transport.base import DEFAULT_TIMEOUT_S, SoftPlcRuntime, Transport
 from sil.transport.segment import (COMMAND_INIT, COMMAND_STOP, ERROR_NONE, ERROR_UNBOUND, MODE_FREE, MODE_LOCKSTEP,
                                    ClientLibrary, Segment)
@@ -69,6 +70,7 @@ class ShmTransport(Transport):
             raise
         if mode == "lockstep":
             self.client.lib.ttb_client_bind(self.segment.handle, int(timeout_s * 1e9))
+        self._cores = CorePair(self.process.pid)
 
     @classmethod
     def open(cls, library_path: Path | str | None, layout: ImageLayout, runtime: SoftPlcRuntime | None = None,
@@ -133,6 +135,9 @@ class ShmTransport(Transport):
             raise TransportError("a free-running soft-PLC keeps its own clock: it takes inputs through publish(), "
                                  "not scan by scan")
         return self.client.exchange_address
+
+    def scanning(self):
+        return self._cores.separate_cores() if self.mode == "lockstep" else super().scanning()
 
     def _native_split_addresses(self) -> tuple[int, int] | None:
         self._native_step_address()  # refuses a free-running soft-PLC
