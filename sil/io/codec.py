@@ -2,16 +2,18 @@
 
 Each input slot bound to a plant signal is encoded every scan as
 raw = raw_at_zero + value / eng_per_raw (rounded and clamped for integer
-types, as a terminal does); each output slot is decoded to engineering
-units, and into the plant input it drives, if any. Unbound input slots
-(operator and HMI signals) keep what the rig last wrote into the image.
+types, as a terminal does); each output slot that drives a plant input is
+decoded to engineering units into it (the trace keeps every output slot's
+raw bytes). Unbound input slots (operator and HMI signals) keep what the
+rig last wrote into the image. Only the slots in the codec's plans are
+touched per scan (Codec.update_rows).
 The input with role "heartbeat" is the bench's heartbeat: it counts up by
 one every scan (wrapping at its type's range), as the I/O node does.
 
 Faults are injected here, per slot, because this is where a real sensor or
 terminal fails: an input can be stuck at a raw value, offset or drifting
 in engineering units, or noisy; an output (what reaches the plant) stuck or
-offset. See `FAULT_*` and sil/rig/rig.py's `inject_*` methods.
+offset. See `FAULT_*` and sil/rig/rig.py's `inject_fault`.
 """
 from __future__ import annotations
 
