@@ -98,7 +98,7 @@ def _open_transport(name: str, built):
 def _list(args: argparse.Namespace) -> int:
     entries = [{"name": s.name, "description": s.description} for s in SCENARIOS.values()]
     if args.json:
-        _write_json(entries, args.json)
+        write_json(entries, args.json)
     else:
         for entry in entries:
             print(f"{entry['name']:28s} {entry['description']}")
@@ -115,10 +115,11 @@ def _emit(document: dict, json_target: str | None) -> None:
         value = "never" if check["value"] is None else f"{check['value']:.4g}"
         print(f"  {mark} {check['name']:28s} {value:>10s}  (limit {check['comparison']} {check['limit']:g})", file=summary)
     if json_target:
-        _write_json(document, json_target)
+        write_json(document, json_target)
 
 
-def _write_json(document: object, target: str) -> None:
+def write_json(document: object, target: str) -> None:
+    """The document as indented JSON into the file `target`, or on stdout for "-"."""
     text = json.dumps(document, indent=2)
     if target == "-":
         print(text)

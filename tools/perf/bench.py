@@ -32,7 +32,6 @@ Figures from a loaded machine are low: the load average is reported.
 """
 from __future__ import annotations
 
-import json
 import math
 import os
 import platform
@@ -310,11 +309,3 @@ def format_table(document: dict) -> str:
 
 def _duration(ns: float) -> str:
     return f"{ns:.0f} ns" if ns < 1e4 else f"{ns / 1e3:.0f} us" if ns < 1e7 else f"{ns / 1e6:.1f} ms"
-
-
-def write_json(document: dict, target: str) -> None:
-    text = json.dumps(document, indent=2)
-    if target == "-":
-        print(text)
-    else:
-        Path(target).write_text(text + "\n", encoding="utf-8")

@@ -35,7 +35,8 @@ def _register_bench(subparsers: argparse._SubParsersAction) -> None:
 
 def _bench(args: argparse.Namespace) -> int:
     from tools.errors import ConfigurationError
-    from tools.perf.bench import TRANSPORTS, BenchOptions, format_table, run_bench, write_json
+    from tools.perf.bench import TRANSPORTS, BenchOptions, format_table, run_bench
+    from tools.run_command import write_json
 
     transports = tuple(t.strip() for t in args.transports.split(",") if t.strip())
     unknown = [t for t in transports if t not in TRANSPORTS]
