@@ -15,7 +15,7 @@ from __future__ import annotations
 
 from numba import njit
 
-from sil.plant.params import P_DRV_ACC, P_DRV_J, P_DRV_KI, P_DRV_KP, P_DRV_PMAX, P_DRV_TMAX, P_DRV_VISC
+from sil.plant.params import P_DRV_ACC, P_DRV_INV_J, P_DRV_KI, P_DRV_KP, P_DRV_PMAX, P_DRV_TMAX, P_DRV_VISC
 
 RPM_PER_RAD_S = 60.0 / (2.0 * 3.141592653589793)
 _MIN_SPEED_FOR_POWER_LIMIT_RAD_S = 1.0  # below this the torque limit alone applies
@@ -39,5 +39,5 @@ def drive_update(p, omega, integral, reference, enable, reference_rpm, load_torq
     torque = min(max(demand, -t_max), t_max)
     if torque == demand or demand * error < 0.0:
         integral = min(max(integral + p[P_DRV_KI] * error * dt_s, -t_max), t_max)
-    omega += (torque - p[P_DRV_VISC] * omega - load_torque_n_m) / p[P_DRV_J] * dt_s
+    omega += (torque - p[P_DRV_VISC] * omega - load_torque_n_m) * p[P_DRV_INV_J] * dt_s
     return omega, integral, reference, torque

@@ -15,7 +15,9 @@ Per 1 ms scan, `step`
 State (SI inside; index constants X_*): per actuator position [m],
 velocity [m/s], p_up, p_dw [Pa absolute], spool [% of command], the
 volumes that have flowed into each chamber [m^3]; then the pins,
-cavitation flags and count, drive, belt, cached values and noise samples.
+cavitation flags and count, drive, belt, cached values, noise samples and
+the RK4 step's scratch (the valves' openings at its stages, its first
+stage's rates).
 """
 from __future__ import annotations
 
@@ -40,7 +42,7 @@ from sil.plant.sensors import (NOISE_MICROMETER, NOISE_P_DW_EXT, NOISE_P_DW_INT,
                                draw_noise, measured_lateral_mm, measured_position_mm, measured_pressure_bar,
                                measured_speed_rpm, ripple_mm)
 from sil.plant.tyre import tyre_forces
-from sil.plant.valve import port_flows, spool_rate
+from sil.plant.valve import opening_flows, spool_rate, valve_opening
 
 # ----------------------------------------------------------------------------- inputs
 INPUTS = (
@@ -79,7 +81,13 @@ X_COS_SLIP = X_SIN_SLIP + 1
 X_FBELT_EXT = X_COS_SLIP + 1  # belt reaction at the end of the last RK4 step [N]
 X_FBELT_INT = X_FBELT_EXT + 1
 X_NOISE = X_FBELT_INT + 1  # NOISE_SLOTS unit-variance samples
-N_STATE = X_NOISE + NOISE_SLOTS
+# Scratch of the RK4 step, in the state because step allocates nothing, and because values the
+# stage loop reads from memory cost less than values it carries through its four iterations:
+OPENING_SLOTS = 5  # one valve opening (valve.valve_opening)
+X_OPENINGS = X_NOISE + NOISE_SLOTS  # per actuator (ext, int) the valve's opening at each RK4 stage
+RATE_SLOTS = 6  # the rates of one actuator (_actuator_rates)
+X_STAGE1 = X_OPENINGS + 2 * 4 * OPENING_SLOTS  # the first stage's rates (ext, int): the event split's interpolation
+N_STATE = X_STAGE1 + 2 * RATE_SLOTS
 
 # ----------------------------------------------------------------------------- outputs
 OUTPUTS = (
@@ -124,10 +132,10 @@ NO_GRIP_RATIO = 1.0e6  # longitudinal_grip_ratio reported when a tyre force meet
 
 # ----------------------------------------------------------------------------- fast part
 @njit(cache=True, inline="always")
-def _actuator_rates(p, base, pos, vel, p_up, p_dw, spool, f_belt, command, lock, pinned):
-    """Rates of (pos, vel, p_up, p_dw, spool) and the port flows (Q_up, Q_dw) of one actuator."""
-    d_spool = spool_rate(p, spool, command)
-    q_up, q_dw = port_flows(p, base, spool, p_up, p_dw, lock)
+def _actuator_rates(p, base, pos, vel, p_up, p_dw, opening, f_belt, pinned):
+    """Rates of (pos, vel, p_up, p_dw) and the port flows (Q_up, Q_dw) of one actuator
+    whose valve stands at `opening` (valve.valve_opening)."""
+    q_up, q_dw = opening_flows(p, opening, p_up, p_dw)
     area_up = p[base + A_AREA_UP]
     area_dw = p[base + A_AREA_DW]
     if pinned:
@@ -143,38 +151,99 @@ def _actuator_rates(p, base, pos, vel, p_up, p_dw, spool, f_belt, command, lock,
     inv_both = 1.0 / (v_up * v_dw)
     d_up = pressure_rate(p, p_up, v_dw * inv_both, q_up - area_up * vel)
     d_dw = pressure_rate(p, p_dw, v_up * inv_both, q_dw + area_dw * vel)
-    return vel, d_vel, d_up, d_dw, d_spool, q_up, q_dw
+    return vel, d_vel, d_up, d_dw, q_up, q_dw
 
 
 @njit(cache=True, inline="always")
-def _rates(p, e, i, cmd_e, cmd_i, lock_e, lock_i, pinned_e, pinned_i):
+def _rates(p, e, i, opening_e, opening_i, pinned_e, pinned_i):
     f_e, f_i = belt_forces(p, e[0], i[0])
-    r_e = _actuator_rates(p, P_ACT_EXT, e[0], e[1], e[2], e[3], e[4], f_e, cmd_e, lock_e, pinned_e)
-    r_i = _actuator_rates(p, P_ACT_INT, i[0], i[1], i[2], i[3], i[4], f_i, cmd_i, lock_i, pinned_i)
+    r_e = _actuator_rates(p, P_ACT_EXT, e[0], e[1], e[2], e[3], opening_e, f_e, pinned_e)
+    r_i = _actuator_rates(p, P_ACT_INT, i[0], i[1], i[2], i[3], opening_i, f_i, pinned_i)
     return r_e, r_i
+
+
+@njit(cache=True)
+def rates_with_spool(p, e, i, cmd_e, cmd_i, lock_e, lock_i, pinned_e, pinned_i):
+    """The fast part's rates with the spools as states, (pos, vel, p_up, p_dw, spool) per
+    actuator, for integrators other than `step`'s (which computes the spools' RK4 stages
+    ahead of each step: `_valve_span`)."""
+    r_e, r_i = _rates(p, e, i, valve_opening(p, P_ACT_EXT, e[4], lock_e), valve_opening(p, P_ACT_INT, i[4], lock_i),
+                      pinned_e, pinned_i)
+    return ((r_e[0], r_e[1], r_e[2], r_e[3], spool_rate(p, e[4], cmd_e)),
+            (r_i[0], r_i[1], r_i[2], r_i[3], spool_rate(p, i[4], cmd_i)))
 
 
 @njit(cache=True, inline="always")
 def _stage(s, k, c):
-    return s[0] + c * k[0], s[1] + c * k[1], s[2] + c * k[2], s[3] + c * k[3], s[4] + c * k[4]
+    return s[0] + c * k[0], s[1] + c * k[1], s[2] + c * k[2], s[3] + c * k[3]
 
 
 @njit(cache=True, inline="always")
 def _load(x, base):
-    return x[base + XA_POS], x[base + XA_VEL], x[base + XA_PUP], x[base + XA_PDW], x[base + XA_SPOOL]
+    return x[base + XA_POS], x[base + XA_VEL], x[base + XA_PUP], x[base + XA_PDW]
 
 
 @njit(cache=True, inline="always")
 def _accumulate(acc, k, weight):
     return (acc[0] + weight * k[0], acc[1] + weight * k[1], acc[2] + weight * k[2], acc[3] + weight * k[3],
-            acc[4] + weight * k[4], acc[5] + weight * k[5], acc[6] + weight * k[6])
+            acc[4] + weight * k[4], acc[5] + weight * k[5])
 
 
 @njit(cache=True, inline="always")
 def _combine(s, acc, w):
     """The RK4 result: state s advanced by w times the weighted rate sum; the flows' volumes."""
-    return (s[0] + w * acc[0], s[1] + w * acc[1], s[2] + w * acc[2], s[3] + w * acc[3], s[4] + w * acc[4],
-            w * acc[5], w * acc[6])
+    return s[0] + w * acc[0], s[1] + w * acc[1], s[2] + w * acc[2], s[3] + w * acc[3], w * acc[4], w * acc[5]
+
+
+@njit(cache=True, inline="always")
+def _spool_rk4(p, spool_pct, command_pct, h):
+    """RK4 of the spool's lag over a step of h: its four stage values, the weighted sum of
+    its stage rates with the first and last (for `_dense`), and the spool at the end. The
+    spool's rate depends on the spool alone, so all of it is known before the step."""
+    k1 = spool_rate(p, spool_pct, command_pct)
+    s2 = spool_pct + 0.5 * h * k1
+    k2 = spool_rate(p, s2, command_pct)
+    s3 = spool_pct + 0.5 * h * k2
+    k3 = spool_rate(p, s3, command_pct)
+    s4 = spool_pct + h * k3
+    k4 = spool_rate(p, s4, command_pct)
+    acc = k1 + 2.0 * k2 + 2.0 * k3 + k4
+    return (spool_pct, s2, s3, s4), (acc, k1, k4), spool_pct + h / 6.0 * acc
+
+
+@njit(cache=True, inline="always")
+def _valve_span(p, x, slot, base, spool_pct, command_pct, lock, h):
+    """The valve over one RK4 step of h: writes its opening at each of the four stages to
+    x[slot:] and returns the spool at the end. Known before the step (`_spool_rk4`), the
+    openings stay off the integration's dependency chains."""
+    stages, _, spool_end = _spool_rk4(p, spool_pct, command_pct, h)
+    for k in range(4):
+        _keep(x, slot + k * OPENING_SLOTS, valve_opening(p, base, stages[k], lock))
+    return spool_end
+
+
+@njit(cache=True, inline="always")
+def _spool_at(p, spool_pct, command_pct, h, theta):
+    """The spool at the fraction theta of an RK4 step of h (the continuous extension)."""
+    _, (acc, k1, k4), _ = _spool_rk4(p, spool_pct, command_pct, h)
+    b1, b23, b4 = _dense_weights(h, theta)
+    return spool_pct + (b1 * k1 + b23 * (acc - k1 - k4) + b4 * k4)
+
+
+@njit(cache=True, inline="always")
+def _keep(x, slot, values):
+    for k in range(len(values)):
+        x[slot + k] = values[k]
+
+
+@njit(cache=True, inline="always")
+def _opening(x, slot):
+    return x[slot], x[slot + 1], x[slot + 2], x[slot + 3], x[slot + 4]
+
+
+@njit(cache=True, inline="always")
+def _rates_kept(x, slot):
+    return x[slot], x[slot + 1], x[slot + 2], x[slot + 3], x[slot + 4], x[slot + 5]
 
 
 @njit(cache=True, inline="always")
@@ -190,49 +259,55 @@ def _clamp_cavitation(p, pressure, flag, count):
 
 
 @njit(cache=True, inline="always")
-def _rk4(p, e, i, h, cmd_e, cmd_i, lock_e, lock_i, pinned_e, pinned_i):
-    """One classical RK4 step of both actuators from (e, i): their new 5-states plus the
-    volumes that flowed into each chamber during it, and per actuator the weighted rate
-    sum with the first and last stage's rates (what `_dense` needs). The four stages run
-    as a loop around one call of the rates, so the model is inlined once, not four times."""
-    acc_e = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+def _rk4(x, p, e, i, h, pinned_e, pinned_i):
+    """One classical RK4 step of both actuators from (e, i) with the valves' openings that
+    `_valve_span` left in x: their new 4-states plus the volumes that flowed into each
+    chamber during it, and per actuator the weighted rate sum with the last stage's rates
+    (with the first stage's, kept in x, what `_dense` needs). The four stages run as a loop
+    around one call of the rates, so the model is inlined once, not four times."""
+    acc_e = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     acc_i = acc_e
-    first_e, first_i = acc_e, acc_e
     k_e, k_i = acc_e, acc_e
     se, si = e, i
     for stage in range(4):
-        k_e, k_i = _rates(p, se, si, cmd_e, cmd_i, lock_e, lock_i, pinned_e, pinned_i)
+        slot = X_OPENINGS + stage * OPENING_SLOTS
+        k_e, k_i = _rates(p, se, si, _opening(x, slot), _opening(x, slot + 4 * OPENING_SLOTS), pinned_e, pinned_i)
         if stage == 0:
-            first_e, first_i = k_e, k_i
+            _keep(x, X_STAGE1, k_e)
+            _keep(x, X_STAGE1 + RATE_SLOTS, k_i)
         weight = 1.0 if stage == 0 or stage == 3 else 2.0
         acc_e = _accumulate(acc_e, k_e, weight)
         acc_i = _accumulate(acc_i, k_i, weight)
         advance = h if stage == 2 else 0.5 * h  # the next stage's point (unused after the last)
         se = _stage(e, k_e, advance)
         si = _stage(i, k_i, advance)
-    return (_combine(e, acc_e, h / 6.0), _combine(i, acc_i, h / 6.0),
-            (acc_e, first_e, k_e), (acc_i, first_i, k_i))
+    return _combine(e, acc_e, h / 6.0), _combine(i, acc_i, h / 6.0), (acc_e, k_e), (acc_i, k_i)
 
 
 @njit(cache=True, inline="always")
-def _dense(s, stages, h, theta):
+def _dense(s, stages, k1, h, theta):
     """The RK4 step from s at the fraction theta of its length h (its continuous extension
     of order 3, from the stage rates: k1 and k4, and k2 + k3 out of the weighted sum);
-    returns a step result as `_combine` does (5-state and the volumes flowed so far)."""
-    acc, k1, k4 = stages
-    t2 = theta * theta
-    t3 = t2 * theta
-    b1 = h * (theta - 1.5 * t2 + t3 * (2.0 / 3.0))
-    b23 = h * 0.5 * (t2 - t3 * (2.0 / 3.0))  # the weight of k2 and of k3, halved: k2 + k3 = acc - k1 - k4 over 2
-    b4 = h * (t3 * (2.0 / 3.0) - 0.5 * t2)
+    returns a step result as `_combine` does (4-state and the volumes flowed so far)."""
+    acc, k4 = stages
+    b1, b23, b4 = _dense_weights(h, theta)
     d = (b1 * k1[0] + b23 * (acc[0] - k1[0] - k4[0]) + b4 * k4[0],
          b1 * k1[1] + b23 * (acc[1] - k1[1] - k4[1]) + b4 * k4[1],
          b1 * k1[2] + b23 * (acc[2] - k1[2] - k4[2]) + b4 * k4[2],
          b1 * k1[3] + b23 * (acc[3] - k1[3] - k4[3]) + b4 * k4[3],
          b1 * k1[4] + b23 * (acc[4] - k1[4] - k4[4]) + b4 * k4[4],
-         b1 * k1[5] + b23 * (acc[5] - k1[5] - k4[5]) + b4 * k4[5],
-         b1 * k1[6] + b23 * (acc[6] - k1[6] - k4[6]) + b4 * k4[6])
-    return s[0] + d[0], s[1] + d[1], s[2] + d[2], s[3] + d[3], s[4] + d[4], d[5], d[6]
+         b1 * k1[5] + b23 * (acc[5] - k1[5] - k4[5]) + b4 * k4[5])
+    return s[0] + d[0], s[1] + d[1], s[2] + d[2], s[3] + d[3], d[4], d[5]
+
+
+@njit(cache=True, inline="always")
+def _dense_weights(h, theta):
+    """Weights of k1, of k2 and k3 (halved: k2 + k3 = acc - k1 - k4 over 2) and of k4 in
+    RK4's continuous extension at the fraction theta of a step of h."""
+    t2 = theta * theta
+    t3 = t2 * theta
+    return (h * (theta - 1.5 * t2 + t3 * (2.0 / 3.0)), h * 0.5 * (t2 - t3 * (2.0 / 3.0)),
+            h * (t3 * (2.0 / 3.0) - 0.5 * t2))
 
 
 @njit(cache=True, inline="always")
@@ -243,8 +318,8 @@ def _active(p, base, s, f_belt):
 
 
 @njit(cache=True, inline="always")
-def _store(x, p, xb, base, pin_index, flag_index, new, pin):
-    """Write one actuator's step result: pin constraint, cavitation clamp, volumes."""
+def _store(x, p, xb, base, pin_index, flag_index, new, spool, pin):
+    """Write one actuator's step result: pin constraint, cavitation clamp, volumes, spool."""
     pos, vel, p_up, p_dw = new[0], new[1], new[2], new[3]
     if pin != PIN_FREE:
         vel = 0.0
@@ -261,9 +336,9 @@ def _store(x, p, xb, base, pin_index, flag_index, new, pin):
     x[xb + XA_VEL] = vel
     x[xb + XA_PUP] = p_up
     x[xb + XA_PDW] = p_dw
-    x[xb + XA_SPOOL] = new[4]
-    x[xb + XA_VOL_UP] += new[5]
-    x[xb + XA_VOL_DW] += new[6]
+    x[xb + XA_SPOOL] = spool
+    x[xb + XA_VOL_UP] += new[4]
+    x[xb + XA_VOL_DW] += new[5]
 
 
 @njit(cache=True, fastmath=HOT_MATH, inline="always")
@@ -280,13 +355,15 @@ def _substep(x, p, h, cmd_e, cmd_i, lock_e, lock_i):
     pin_e, pin_i = x[X_PIN_EXT], x[X_PIN_INT]
     e = _load(x, X_EXT)
     i = _load(x, X_INT)
+    spool_e, spool_i = x[X_EXT + XA_SPOOL], x[X_INT + XA_SPOOL]
     fe0, fi0 = x[X_FBELT_EXT], x[X_FBELT_INT]
     stroke_e, stroke_i = p[P_ACT_EXT + A_STROKE], p[P_ACT_INT + A_STROKE]
     after_event = False
     span = h
     while True:
-        new_e, new_i, stages_e, stages_i = _rk4(p, e, i, span, cmd_e, cmd_i, lock_e, lock_i, pin_e != PIN_FREE,
-                                                pin_i != PIN_FREE)
+        end_e = _valve_span(p, x, X_OPENINGS, P_ACT_EXT, spool_e, cmd_e, lock_e, span)
+        end_i = _valve_span(p, x, X_OPENINGS + 4 * OPENING_SLOTS, P_ACT_INT, spool_i, cmd_i, lock_i, span)
+        new_e, new_i, stages_e, stages_i = _rk4(x, p, e, i, span, pin_e != PIN_FREE, pin_i != PIN_FREE)
         f_e, f_i = belt_forces(p, new_e[0], new_i[0])
         if after_event:
             break
@@ -298,33 +375,29 @@ def _substep(x, p, h, cmd_e, cmd_i, lock_e, lock_i):
         if theta >= 1.0:
             break
         # at the event: switch the pin that changes there, store, integrate the rest
-        at_e = _dense(e, stages_e, h, theta)
-        at_i = _dense(i, stages_i, h, theta)
+        at_e = _dense(e, stages_e, _rates_kept(x, X_STAGE1), h, theta)
+        at_i = _dense(i, stages_i, _rates_kept(x, X_STAGE1 + RATE_SLOTS), h, theta)
+        spool_e = _spool_at(p, spool_e, cmd_e, h, theta)
+        spool_i = _spool_at(p, spool_i, cmd_i, h, theta)
         f_e, f_i = belt_forces(p, at_e[0], at_i[0])
         if theta_e == theta:
             pin_e = pin_at_event(p, P_ACT_EXT, event_e, _active(p, P_ACT_EXT, at_e, f_e))
         if theta_i == theta:
             pin_i = pin_at_event(p, P_ACT_INT, event_i, _active(p, P_ACT_INT, at_i, f_i))
-        _store(x, p, X_EXT, P_ACT_EXT, X_PIN_EXT, X_CAV_FLAGS, at_e, pin_e)
-        _store(x, p, X_INT, P_ACT_INT, X_PIN_INT, X_CAV_FLAGS + 2, at_i, pin_i)
+        _store(x, p, X_EXT, P_ACT_EXT, X_PIN_EXT, X_CAV_FLAGS, at_e, spool_e, pin_e)
+        _store(x, p, X_INT, P_ACT_INT, X_PIN_INT, X_CAV_FLAGS + 2, at_i, spool_i, pin_i)
         e = _load(x, X_EXT)
         i = _load(x, X_INT)
         after_event, span = True, (1.0 - theta) * h
     # the pins at the end of the step (an event missed by the split is caught here)
     pin_e = next_pin(p, P_ACT_EXT, pin_e, new_e[0], stroke_e, new_e[1], e[1], _active(p, P_ACT_EXT, new_e, f_e))
     pin_i = next_pin(p, P_ACT_INT, pin_i, new_i[0], stroke_i, new_i[1], i[1], _active(p, P_ACT_INT, new_i, f_i))
-    _store(x, p, X_EXT, P_ACT_EXT, X_PIN_EXT, X_CAV_FLAGS, new_e, pin_e)
-    _store(x, p, X_INT, P_ACT_INT, X_PIN_INT, X_CAV_FLAGS + 2, new_i, pin_i)
+    _store(x, p, X_EXT, P_ACT_EXT, X_PIN_EXT, X_CAV_FLAGS, new_e, end_e, pin_e)
+    _store(x, p, X_INT, P_ACT_INT, X_PIN_INT, X_CAV_FLAGS + 2, new_i, end_i, pin_i)
     if pin_e >= PIN_RETRACTED or pin_i >= PIN_RETRACTED:  # a stop may have moved a position
         f_e, f_i = belt_forces(p, x[X_EXT + XA_POS], x[X_INT + XA_POS])
     x[X_FBELT_EXT] = f_e
     x[X_FBELT_INT] = f_i
-
-
-@njit(cache=True, inline="always")
-def _as_step(s):
-    """A 5-state as a zero-length step result (no volume flowed)."""
-    return s[0], s[1], s[2], s[3], s[4], 0.0, 0.0
 
 
 @njit(cache=True, inline="always")

@@ -265,11 +265,11 @@ P_VALVE_K = 6  # m^3/s per sqrt(Pa) at 100 % flow (Qn / sqrt(35 bar))
 P_VALVE_TR = 7  # Pa, laminar transition of the orifice law
 P_VALVE_SQRT_TR = 8  # sqrt(Pa)
 P_LEAK_BAND_INV = 9  # 1 / leakage band [1/%]
-P_QTAB_START = 10  # index of the characteristic table (uniform in % command from 0 to 100)
-P_QTAB_N = 11
+P_QTAB_START = 10  # index of the characteristic table (uniform in % command from 0 to 100; pairs, see _with_slopes)
+P_QTAB_N = 11  # points
 P_QTAB_INV_STEP = 12  # 1/%
-P_ETAB_START = 13  # index of the E_ef table (uniform in absolute pressure from 0)
-P_ETAB_N = 14
+P_ETAB_START = 13  # index of the E_ef table (uniform in absolute pressure from 0; pairs, see _with_slopes)
+P_ETAB_N = 14  # points
 P_ETAB_INV_STEP = 15  # 1/Pa
 P_NTAB_START = 16  # index of the inverse normal CDF table (noise)
 P_NTAB_N = 17
@@ -316,7 +316,10 @@ P_BELT_SIGMA_B = 57  # bending stress on the rollers [MPa]
 P_BELT_RHO = 58  # kg/m^3 (centrifugal stress rho v^2)
 P_EDGE_STRESS = 59  # tight-side stress per m of stretch at a belt edge [MPa/m] = E / (2 l), l = E t L / K
 P_VALVE_INV_TR = 60  # 1/Pa, 1 / P_VALVE_TR (the orifice law's cubic multiplies, not divides)
-P_ACT_EXT = 61  # start of the external actuator's block
+P_POS_INV_RES = 61  # 1/mm, 1 / P_POS_RES_MM (0 without rounding): the sensors multiply, not divide
+P_MIC_INV_RES = 62  # 1/mm, 1 / P_MIC_RES_MM (0 without rounding)
+P_DRV_INV_J = 63  # 1 / (kg m^2)
+P_ACT_EXT = 64  # start of the external actuator's block
 # actuator block (offsets from P_ACT_EXT / P_ACT_INT)
 A_AREA_UP = 0  # m^2
 A_AREA_DW = 1  # m^2
@@ -344,7 +347,7 @@ NOISE_BITS = 12  # a noise sample is one of 2^12 equal-probability values
 NOISE_TABLE_POINTS = 2 ** NOISE_BITS  # inverse normal CDF at the centres of the bins
 RIPPLE_TABLE_POINTS = 1025  # one belt revolution, both ends included
 QTAB_START = P_TABLES
-NTAB_START = QTAB_START + CHARACTERISTIC_POINTS
+NTAB_START = QTAB_START + 2 * CHARACTERISTIC_POINTS
 RTAB_START = NTAB_START + NOISE_TABLE_POINTS
 ETAB_START = RTAB_START + RIPPLE_TABLE_POINTS  # its length depends on oil.table_*
 STABLE_STEP = 2.0  # |lambda h| kept under this (RK4's stability limit is 2.78 on the real axis, 2.83 imaginary)
@@ -363,7 +366,8 @@ def to_vector(params: PlantParams) -> np.ndarray:
     tank_pa = s.tank_pressure_bar * BAR_PA + atm
     n_table = _inverse_normal_table()
     r_table = ripple_waveform_mm(sn, np.linspace(0.0, 1.0, RIPPLE_TABLE_POINTS))
-    tables = (q_table, n_table, r_table, e_table)  # the order of QTAB_START, NTAB_START, RTAB_START, ETAB_START
+    # the order of QTAB_START, NTAB_START, RTAB_START, ETAB_START
+    tables = (with_slopes(q_table), n_table, r_table, with_slopes(e_table))
     vec = np.zeros(P_TABLES + sum(t.size for t in tables))
     g = {
         P_SUBSTEPS: float(params.integration.substeps),
@@ -408,6 +412,7 @@ def to_vector(params: PlantParams) -> np.ndarray:
         P_PULL_GRIP_WET: 1.0 - math.exp(-b.friction_wet * math.pi),
         P_BRAKE_GRIP_WET: math.exp(b.friction_wet * math.pi) - 1.0,
         P_DRV_J: d.inertia_kg_m2,
+        P_DRV_INV_J: 1.0 / d.inertia_kg_m2,
         P_DRV_TMAX: d.torque_limit_n_m,
         P_DRV_PMAX: d.power_limit_kw * 1e3,
         P_DRV_ACC: d.acceleration_limit_rpm_s * 2.0 * math.pi / 60.0,
@@ -415,11 +420,13 @@ def to_vector(params: PlantParams) -> np.ndarray:
         P_DRV_KI: d.inertia_kg_m2 * 2.0 * math.pi * d.speed_loop_bandwidth_hz * d.speed_loop_integral_rad_s,
         P_DRV_VISC: d.viscous_loss_n_m_s_per_rad,
         P_POS_RES_MM: sn.position_resolution_mm,
+        P_POS_INV_RES: _inverse_or_zero(sn.position_resolution_mm),
         P_POS_NOISE_MM: sn.position_noise_mm,
         P_P_NOISE_BAR: sn.pressure_noise_bar,
         P_P_OFFSET_BAR: sn.pressure_offset_bar,
         P_P_DRIFT_BAR_S: sn.pressure_drift_bar_per_h / 3600.0,
         P_MIC_RES_MM: sn.micrometer_resolution_mm,
+        P_MIC_INV_RES: _inverse_or_zero(sn.micrometer_resolution_mm),
         P_MIC_NOISE_MM: sn.micrometer_noise_mm,
         P_RTAB_START: float(RTAB_START),
         P_RTAB_N: float(RIPPLE_TABLE_POINTS),
@@ -461,6 +468,20 @@ def to_vector(params: PlantParams) -> np.ndarray:
         vec[start:start + table.size] = table
         start += table.size
     return vec
+
+
+def _inverse_or_zero(resolution: float) -> float:
+    return 1.0 / resolution if resolution > 0.0 else 0.0
+
+
+def with_slopes(table: np.ndarray) -> np.ndarray:
+    """A table for linear interpolation as (value, slope to the next value) pairs, so that a
+    lookup multiplies one stored difference instead of subtracting two values (the last
+    point's slope is 0). The kernels' tables of the characteristic and E_ef have this form."""
+    pairs = np.zeros(2 * table.size)
+    pairs[0::2] = table
+    pairs[1:-1:2] = table[1:] - table[:-1]
+    return pairs
 
 
 def _inverse_normal_table() -> np.ndarray:

@@ -28,9 +28,9 @@ from dataclasses import dataclass, field
 import numpy as np
 from numba import njit
 
-from sil.plant.params import (P_MIC_MAX_MM, P_MIC_MIN_MM, P_MIC_NOISE_MM, P_MIC_RES_MM,
-                              P_P_DRIFT_BAR_S, P_P_NOISE_BAR, P_P_OFFSET_BAR, P_POS_NOISE_MM, P_POS_RES_MM,
-                              P_RTAB_INV_STEP, P_SPEED_NOISE_RPM, NOISE_BITS, NTAB_START,
+from sil.plant.params import (P_MIC_INV_RES, P_MIC_MAX_MM, P_MIC_MIN_MM, P_MIC_NOISE_MM, P_MIC_RES_MM,
+                              P_P_DRIFT_BAR_S, P_P_NOISE_BAR, P_P_OFFSET_BAR, P_POS_INV_RES, P_POS_NOISE_MM,
+                              P_POS_RES_MM, P_RTAB_INV_STEP, P_SPEED_NOISE_RPM, NOISE_BITS, NTAB_START,
                               RIPPLE_TABLE_POINTS, RTAB_START)
 
 # noise slots, in this order, from the state's noise block
@@ -78,11 +78,11 @@ def draw_noise(p, x, start):
 
 
 @njit(cache=True, inline="always")
-def quantize(value, resolution):
-    """Round to the sensor's resolution (none when the resolution is 0)."""
+def quantize(value, resolution, inverse):
+    """Round to the sensor's resolution, given with its inverse (none when the resolution is 0)."""
     if resolution <= 0.0:
         return value
-    return resolution * math.floor(value / resolution + 0.5)
+    return resolution * math.floor(value * inverse + 0.5)
 
 
 @njit(cache=True, inline="always")
@@ -101,7 +101,7 @@ def ripple_mm(p, belt_travel_m):
 
 @njit(cache=True, inline="always")
 def measured_position_mm(p, true_mm, noise):
-    return quantize(true_mm + p[P_POS_NOISE_MM] * noise, p[P_POS_RES_MM])
+    return quantize(true_mm + p[P_POS_NOISE_MM] * noise, p[P_POS_RES_MM], p[P_POS_INV_RES])
 
 
 @njit(cache=True, inline="always")
@@ -111,7 +111,7 @@ def measured_pressure_bar(p, gauge_bar, noise, t_s):
 
 @njit(cache=True, inline="always")
 def measured_lateral_mm(p, eta_mm, ripple, noise):
-    reading = quantize(eta_mm + ripple + p[P_MIC_NOISE_MM] * noise, p[P_MIC_RES_MM])
+    reading = quantize(eta_mm + ripple + p[P_MIC_NOISE_MM] * noise, p[P_MIC_RES_MM], p[P_MIC_INV_RES])
     return min(max(reading, p[P_MIC_MIN_MM]), p[P_MIC_MAX_MM])
 
 

@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 from numba import njit
 
 from sil.plant.params import (A_GAIN_A, A_GAIN_B, A_LEAK_G, A_OFFSET, CHARACTERISTIC_POINTS, P_LEAK_BAND_INV,
@@ -45,8 +46,9 @@ def spool_rate(p, spool_pct, command_pct):
 def flow_fraction(p, x_pct):
     """The shared characteristic q(x) [% of Qn] at spool travel x [%]."""
     f = min(abs(x_pct) * p[P_QTAB_INV_STEP], CHARACTERISTIC_POINTS - 1.0)
-    i = min(int(f), CHARACTERISTIC_POINTS - 2)
-    q = p[QTAB_START + i] + (f - i) * (p[QTAB_START + i + 1] - p[QTAB_START + i])
+    i = min(np.uint64(f), np.uint64(CHARACTERISTIC_POINTS - 2))  # unsigned: no negative-index wraparound
+    j = np.uint64(QTAB_START) + np.uint64(2) * i  # (value, slope) pairs: params.with_slopes
+    q = p[j] + (f - i) * p[j + np.uint64(1)]
     return q if x_pct >= 0.0 else -q
 
 
@@ -64,24 +66,42 @@ def orifice_root(p, dp):
 
 
 @njit(cache=True, inline="always")
-def port_flows(p, base, spool_pct, p_a, p_b, lock):
-    """(Q_A, Q_B) into the cylinder's thrust (A, up) and rod (B, dw) chambers [m^3/s]."""
+def valve_opening(p, base, spool_pct, lock):
+    """What the flows through one valve need from its spool position: the orifice
+    coefficients of ports A and B [m^3/s per sqrt(Pa)], signed with the spool's side,
+    and the leakage as L - G p per port (L_A, L_B [m^3/s], G [m^3/s per Pa])."""
     if lock >= 0.5:
-        return 0.0, 0.0
-    ps = p[P_SUPPLY_PA]
-    pt = p[P_TANK_PA]
+        return 0.0, 0.0, 0.0, 0.0, 0.0
     x = spool_pct - p[base + A_OFFSET]
     k = 0.01 * p[P_VALVE_K] * flow_fraction(p, x)
-    if k >= 0.0:
-        q_a = p[base + A_GAIN_A] * k * orifice_root(p, ps - p_a)
-        q_b = -p[base + A_GAIN_B] * k * orifice_root(p, p_b - pt)
-    else:
-        q_a = p[base + A_GAIN_A] * k * orifice_root(p, p_a - pt)
-        q_b = -p[base + A_GAIN_B] * k * orifice_root(p, ps - p_b)
     r = min(max(x * p[P_LEAK_BAND_INV], -1.0), 1.0)
     g = p[base + A_LEAK_G]
     g_open = g * (1.0 + r)  # P-A and B-T lands
     g_close = g * (1.0 - r)  # A-T and P-B lands
-    q_a += g_open * (ps - p_a) - g_close * (p_a - pt)
-    q_b += g_close * (ps - p_b) - g_open * (p_b - pt)
-    return q_a, q_b
+    # G_open (p_s - p_A) - G_close (p_A - p_t) = L_A - 2 G p_A, and alike for B
+    ps = p[P_SUPPLY_PA]
+    pt = p[P_TANK_PA]
+    return (p[base + A_GAIN_A] * k, p[base + A_GAIN_B] * k, g_open * ps + g_close * pt, g_close * ps + g_open * pt,
+            2.0 * g)
+
+
+@njit(cache=True, inline="always")
+def opening_flows(p, opening, p_a, p_b):
+    """(Q_A, Q_B) into the cylinder's thrust (A, up) and rod (B, dw) chambers [m^3/s]
+    through a valve at the given opening (see `valve_opening`)."""
+    k_a, k_b, leak_a, leak_b, leak_g = opening
+    ps = p[P_SUPPLY_PA]
+    pt = p[P_TANK_PA]
+    if k_a >= 0.0:
+        q_a = k_a * orifice_root(p, ps - p_a)
+        q_b = -k_b * orifice_root(p, p_b - pt)
+    else:
+        q_a = k_a * orifice_root(p, p_a - pt)
+        q_b = -k_b * orifice_root(p, ps - p_b)
+    return q_a + (leak_a - leak_g * p_a), q_b + (leak_b - leak_g * p_b)
+
+
+@njit(cache=True, inline="always")
+def port_flows(p, base, spool_pct, p_a, p_b, lock):
+    """(Q_A, Q_B) into the thrust and rod chambers [m^3/s] at a spool position."""
+    return opening_flows(p, valve_opening(p, base, spool_pct, lock), p_a, p_b)

@@ -74,7 +74,7 @@ def test_bulk_modulus_table_follows_the_formula():
     p = to_vector(params)
     pressures = np.linspace(1.0, 399.0, 997) * BAR_PA
     n = int(p[P_ETAB_N])
-    table = p[ETAB_START:ETAB_START + n]
+    table = p[ETAB_START:ETAB_START + 2 * n:2]  # (value, slope) pairs
     grid = np.arange(n) / p[P_ETAB_INV_STEP]
     interpolated = np.interp(pressures, grid, table)
     exact = effective_bulk_modulus_pa(pressures, params.oil)
