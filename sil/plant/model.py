@@ -198,7 +198,7 @@ def _combine(s, acc, w):
 @njit(cache=True, inline="always")
 def _spool_rk4(p, spool_pct, command_pct, h):
     """RK4 of the spool's lag over a step of h: its four stage values, the weighted sum of
-    its stage rates with the first and last (for `_dense`), and the spool at the end. The
+    its stage rates with the first and last (for `_spool_at`), and the spool at the end. The
     spool's rate depends on the spool alone, so all of it is known before the step."""
     k1 = spool_rate(p, spool_pct, command_pct)
     s2 = spool_pct + 0.5 * h * k1

@@ -265,10 +265,10 @@ P_VALVE_K = 6  # m^3/s per sqrt(Pa) at 100 % flow (Qn / sqrt(35 bar))
 P_VALVE_TR = 7  # Pa, laminar transition of the orifice law
 P_VALVE_SQRT_TR = 8  # sqrt(Pa)
 P_LEAK_BAND_INV = 9  # 1 / leakage band [1/%]
-P_QTAB_START = 10  # index of the characteristic table (uniform in % command from 0 to 100; pairs, see _with_slopes)
+P_QTAB_START = 10  # index of the characteristic table (uniform in % command from 0 to 100; pairs, see with_slopes)
 P_QTAB_N = 11  # points
 P_QTAB_INV_STEP = 12  # 1/%
-P_ETAB_START = 13  # index of the E_ef table (uniform in absolute pressure from 0; pairs, see _with_slopes)
+P_ETAB_START = 13  # index of the E_ef table (uniform in absolute pressure from 0; pairs, see with_slopes)
 P_ETAB_N = 14  # points
 P_ETAB_INV_STEP = 15  # 1/Pa
 P_NTAB_START = 16  # index of the inverse normal CDF table (noise)
@@ -291,7 +291,7 @@ P_PULL_GRIP_DRY = 32  # 1 - exp(-f pi), dry: longitudinal grip per N of strand t
 P_BRAKE_GRIP_DRY = 33  # exp(f pi) - 1, dry, braking
 P_PULL_GRIP_WET = 34
 P_BRAKE_GRIP_WET = 35
-P_DRV_J = 36  # kg m^2
+P_DRV_INV_J = 36  # 1 / (kg m^2): the drive's inertia, inverted (the kernel multiplies)
 P_DRV_TMAX = 37  # N m
 P_DRV_PMAX = 38  # W
 P_DRV_ACC = 39  # rad/s^2
@@ -318,8 +318,7 @@ P_EDGE_STRESS = 59  # tight-side stress per m of stretch at a belt edge [MPa/m] 
 P_VALVE_INV_TR = 60  # 1/Pa, 1 / P_VALVE_TR (the orifice law's cubic multiplies, not divides)
 P_POS_INV_RES = 61  # 1/mm, 1 / P_POS_RES_MM (0 without rounding): the sensors multiply, not divide
 P_MIC_INV_RES = 62  # 1/mm, 1 / P_MIC_RES_MM (0 without rounding)
-P_DRV_INV_J = 63  # 1 / (kg m^2)
-P_ACT_EXT = 64  # start of the external actuator's block
+P_ACT_EXT = 63  # start of the external actuator's block
 # actuator block (offsets from P_ACT_EXT / P_ACT_INT)
 A_AREA_UP = 0  # m^2
 A_AREA_DW = 1  # m^2
@@ -411,7 +410,6 @@ def to_vector(params: PlantParams) -> np.ndarray:
         P_BRAKE_GRIP_DRY: math.exp(b.friction_dry * math.pi) - 1.0,
         P_PULL_GRIP_WET: 1.0 - math.exp(-b.friction_wet * math.pi),
         P_BRAKE_GRIP_WET: math.exp(b.friction_wet * math.pi) - 1.0,
-        P_DRV_J: d.inertia_kg_m2,
         P_DRV_INV_J: 1.0 / d.inertia_kg_m2,
         P_DRV_TMAX: d.torque_limit_n_m,
         P_DRV_PMAX: d.power_limit_kw * 1e3,
