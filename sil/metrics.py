@@ -21,15 +21,22 @@ class StepMetrics:
 
 
 def step_metrics(t_s: np.ndarray, signal: np.ndarray, step_time_s: float, initial: float, target: float,
-                 final_window_s: float) -> StepMetrics:
-    """Figures of a step from `initial` to `target` applied at step_time_s."""
+                 final_window_s: float, resolution: float = 0.0) -> StepMetrics:
+    """Figures of a step from `initial` to `target` applied at step_time_s.
+
+    `resolution`: the count of the sensor that the loop under test reads, in the
+    signal's units. The settling band is then widened by half a count: a loop that
+    sees whole counts cannot place the signal closer than that, and a step whose 5 %
+    band is a few counts wide would otherwise be judged on fractions of one."""
     after = t_s >= step_time_s - 1e-12
     t, y = t_s[after] - step_time_s, signal[after]
     size = target - initial
     if size == 0.0 or len(t) == 0:
         raise ValueError("a step needs a non-zero size and samples after it")
+    if resolution < 0.0:
+        raise ValueError(f"a sensor resolution is not negative (got {resolution})")
     progress = (y - initial) / size  # 0 before, 1 at the target
-    outside = np.abs(progress - 1.0) > SETTLING_BAND
+    outside = np.abs(progress - 1.0) > SETTLING_BAND + 0.5 * resolution / abs(size)
     if outside[-1]:
         settling = float("inf")  # never settled within the run
     else:

@@ -38,7 +38,7 @@ from sil.plant.params import (A_AREA_DW, A_AREA_UP, A_INV_MASS, A_OFFSET, A_STRO
 from sil.plant.piston import (PIN_EXTENDED, PIN_FREE, PIN_RETRACTED, event_fraction, friction_force, next_pin,
                               pin_at_event)
 from sil.plant.sensors import (NOISE_MICROMETER, NOISE_P_DW_EXT, NOISE_P_DW_INT, NOISE_P_UP_EXT,
-                               NOISE_P_UP_INT, NOISE_POS_EXT, NOISE_POS_INT, NOISE_SLOTS, NOISE_SPEED,
+                               NOISE_P_UP_INT, NOISE_POS_EXT, NOISE_POS_INT, NOISE_BLOCK, NOISE_SPEED,
                                draw_noise, measured_lateral_mm, measured_position_mm, measured_pressure_bar,
                                measured_speed_rpm, ripple_mm)
 from sil.plant.tyre import tyre_forces
@@ -80,11 +80,11 @@ X_SIN_SLIP = X_SLIP_ANGLE_DEG + 1
 X_COS_SLIP = X_SIN_SLIP + 1
 X_FBELT_EXT = X_COS_SLIP + 1  # belt reaction at the end of the last RK4 step [N]
 X_FBELT_INT = X_FBELT_EXT + 1
-X_NOISE = X_FBELT_INT + 1  # NOISE_SLOTS unit-variance samples
+X_NOISE = X_FBELT_INT + 1  # the noise block: this scan's unit-variance samples, the stream's key and count
 # Scratch of the RK4 step, in the state because step allocates nothing, and because values the
 # stage loop reads from memory cost less than values it carries through its four iterations:
 OPENING_SLOTS = 5  # one valve opening (valve.valve_opening)
-X_OPENINGS = X_NOISE + NOISE_SLOTS  # per actuator (ext, int) the valve's opening at each RK4 stage
+X_OPENINGS = X_NOISE + NOISE_BLOCK  # per actuator (ext, int) the valve's opening at each RK4 stage
 RATE_SLOTS = 6  # the rates of one actuator (_actuator_rates)
 X_STAGE1 = X_OPENINGS + 2 * 4 * OPENING_SLOTS  # the first stage's rates (ext, int): the event split's interpolation
 N_STATE = X_STAGE1 + 2 * RATE_SLOTS

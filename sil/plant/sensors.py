@@ -15,10 +15,11 @@ the definition can be written from it (docs/plant.md lists them).
 - Roller speed (torque meter's speed output, +-10 V, EL3102): true speed +
   white noise.
 
-Noise is white, drawn once per scan (in `step`) from numba's generator of
-the calling thread and shaped through an inverse-CDF table (Gaussian in
-4096 levels, truncated at about +-3.7 sigma); call `seed_plant(seed)`
-before a run for a reproducible sequence.
+Noise is white, drawn once per scan (in `step`) from a SplitMix64 stream
+keyed by numba's generator of the calling thread, and shaped through an
+inverse-CDF table (Gaussian in 4096 levels, truncated at about +-3.7
+sigma); call `seed_plant(seed)` before a run (from a fresh state) for a
+reproducible sequence.
 """
 from __future__ import annotations
 
@@ -37,12 +38,17 @@ from sil.plant.params import (P_MIC_INV_RES, P_MIC_MAX_MM, P_MIC_MIN_MM, P_MIC_N
 NOISE_POS_EXT, NOISE_POS_INT = 0, 1
 NOISE_P_UP_EXT, NOISE_P_DW_EXT, NOISE_P_UP_INT, NOISE_P_DW_INT = 2, 3, 4, 5
 NOISE_MICROMETER, NOISE_SPEED = 6, 7
-NOISE_SLOTS = 8  # even: samples come in pairs
+NOISE_SLOTS = 8  # samples per scan
+NOISE_KEY = NOISE_SLOTS  # the stream's key: an integer below 2^53, drawn from numba's generator
+NOISE_SCAN = NOISE_KEY + 1  # scans drawn since the key (0: draw a new key first)
+NOISE_BLOCK = NOISE_SCAN + 1  # state slots of the noise
+SCANS_PER_KEY = 256  # a key serves this many scans (2 * 256 SplitMix64 outputs)
 _TWO_53 = float(2 ** 53)
 _GOLDEN = np.uint64(0x9E3779B97F4A7C15)
 _FIELD_BITS = np.uint64(NOISE_BITS)
 _FIELD_MASK = np.uint64(2 ** NOISE_BITS - 1)
 _FIELDS_PER_WORD = 64 // NOISE_BITS
+_WORDS_PER_SCAN = -(-NOISE_SLOTS // _FIELDS_PER_WORD)
 
 
 @njit(cache=True)
@@ -60,17 +66,23 @@ def _splitmix64(z):
 
 @njit(cache=True, inline="always")
 def draw_noise(p, x, start):
-    """Fresh unit-variance samples for this scan. One draw of numba's generator
-    (seeded by `seed_plant`) is expanded by splitmix64 into 12 random bits per
-    sample, which pick one of 4096 equal-probability values of the inverse
-    normal CDF (the generator would cost more than all the rest)."""
-    seed = np.uint64(np.random.random() * _TWO_53)
+    """Fresh unit-variance samples for this scan into x[start:start + NOISE_SLOTS].
+
+    The bits come from a SplitMix64 stream (outputs mix(key + j golden), j = 1, 2, ...)
+    whose key numba's generator (seeded by `seed_plant`) draws every SCANS_PER_KEY
+    scans: a call into that generator would cost more than all the rest. 12 bits per
+    sample pick one of 4096 equal-probability values of the inverse normal CDF."""
+    scan = x[start + NOISE_SCAN]
+    if scan == 0.0:
+        x[start + NOISE_KEY] = math.floor(np.random.random() * _TWO_53)
+    counter = np.uint64(x[start + NOISE_KEY]) + np.uint64(scan) * np.uint64(_WORDS_PER_SCAN) * _GOLDEN
+    x[start + NOISE_SCAN] = scan + 1.0 if scan + 1.0 < SCANS_PER_KEY else 0.0
     bits = np.uint64(0)
     left = 0
     for k in range(NOISE_SLOTS):
         if left == 0:
-            seed += _GOLDEN
-            bits = _splitmix64(seed)
+            counter += _GOLDEN
+            bits = _splitmix64(counter)
             left = _FIELDS_PER_WORD
         x[start + k] = p[NTAB_START + int(bits & _FIELD_MASK)]
         bits >>= _FIELD_BITS

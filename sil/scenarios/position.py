@@ -16,6 +16,7 @@ from __future__ import annotations
 import numpy as np
 
 from sil.metrics import step_metrics, tracking_error
+from sil.plant import PlantParams
 from sil.plc import PlcLibrary
 from sil.rig import Rig
 from sil.scenarios.base import Check, ScenarioResult
@@ -35,6 +36,11 @@ STEADY_ERROR_LIMIT_MM = 0.05  # five transducer counts
 COMMAND_LIMIT_PCT = 30.0  # brief 4: the position loop's safety limit
 ONE_COUNT_PCT = 100.0 / 32767.0  # one EL4132 count
 SERIES_WIDTHS_MM = (0.4, 0.6, 0.75, 1.0, 2.0, 5.0, 10.0)  # 5 % of 0.4 mm is two transducer counts
+# The loop reads whole transducer counts, so settling is judged with half a count added to the 5 %
+# band (metrics.step_metrics): without it, the 0.4 mm step's verdict fell to the noise realization,
+# which parks the piston up to 0.0014 mm (a seventh of a count) outside a 0.02 mm band in about one
+# run of five (120 noise seeds; the worst error 0.1 s after the step was 0.0214 mm).
+POSITION_COUNT_MM = PlantParams().sensors.position_resolution_mm
 SERIES_HOLD_S = 0.6  # each step of the series is held this long
 RAMP_RATE_MM_S = 10.0  # brief 4: "10 mm/s must track"
 RAMP_FROM_MM = 5.0
@@ -68,7 +74,8 @@ def position_step(plc: PlcLibrary) -> ScenarioResult:
     rig.set_input("HmiPosRefExt_mm", START_MM + STEP_MM)
     rig.run_until(RUN_S)
     trace = rig.trace
-    m = step_metrics(trace.t_s, trace["pos_ext_mm"], STEP_AT_S, START_MM, START_MM + STEP_MM, FINAL_WINDOW_S)
+    m = step_metrics(trace.t_s, trace["pos_ext_mm"], STEP_AT_S, START_MM, START_MM + STEP_MM, FINAL_WINDOW_S,
+                     POSITION_COUNT_MM)
     # the internal piston must not move while the external one steps
     after = trace.window(STEP_AT_S)["pos_int_mm"]
     hold = float(np.max(np.abs(after - after[0])))
@@ -113,7 +120,7 @@ def position_step_series(plc: PlcLibrary) -> ScenarioResult:
     checks = []
     for t0, start, target in steps:
         window = trace.window(0.0, t0 + SERIES_HOLD_S * 2.0 / 3.0)
-        m = step_metrics(window.t_s, window["pos_ext_mm"], t0, start, target, FINAL_WINDOW_S)
+        m = step_metrics(window.t_s, window["pos_ext_mm"], t0, start, target, FINAL_WINDOW_S, POSITION_COUNT_MM)
         width = abs(target - start)
         metrics["settling_time_5pct_s"].append(m.settling_time_5pct_s)
         metrics["overshoot_pct"].append(m.overshoot_pct)
