@@ -32,7 +32,8 @@ from __future__ import annotations
 
 from numba import njit
 
-from sil.plant.params import (A_CONTACT, P_ACT_EXT, P_ACT_INT, P_BELT_K, P_BELT_RHO, P_BELT_SIGMA_B, P_BELT_WRAP,
+from sil.plant.params import (A_CONTACT, P_ACT_EXT, P_ACT_INT, P_BELT_K, P_BELT_K_SIXTH, P_BELT_K_THIRD,
+                              P_BELT_K_WRAP_QUARTER, P_BELT_RHO, P_BELT_SIGMA_B, P_BELT_WRAP,
                               P_DRIFT_GAIN, P_EDGE_STRESS,
                               P_FRICTION_DRY, P_FRICTION_WET, P_GRIP_DELTA, P_MISALIGN_MM, P_SLIP_GAIN)
 
@@ -84,9 +85,9 @@ def belt_forces(p, pos_ext_m, pos_int_m):
     c = pos_int_m - p[P_ACT_INT + A_CONTACT]
     k = p[P_BELT_K]
     if a >= w and c >= w:  # the working condition: both edges taut past the wrap, the brief's linear law
-        a_eff = a - 0.5 * w
-        c_eff = c - 0.5 * w
-        return k * (a_eff / 3.0 + c_eff / 6.0), k * (a_eff / 6.0 + c_eff / 3.0)
+        # K ((a - w/2) / 3 + (c - w/2) / 6) and its mirror, with the products as parameters
+        third, sixth, wrap = p[P_BELT_K_THIRD], p[P_BELT_K_SIXTH], p[P_BELT_K_WRAP_QUARTER]
+        return third * a + (sixth * c - wrap), sixth * a + (third * c - wrap)
     b = c - a
     if a <= 0.0 and c <= 0.0:
         return 0.0, 0.0

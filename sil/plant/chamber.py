@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from sil.plant.params import P_CAV_PA, P_ETAB_INV_STEP, P_ETAB_N, ETAB_START
+from sil.plant.params import P_CAV_PA, P_ETAB_INV_STEP, P_ETAB_TOP, ETAB_START
 
 
 @njit(cache=True, inline="always")
@@ -24,7 +24,7 @@ def bulk_modulus(p, pressure_pa):
     """E_ef at an absolute pressure [Pa], from the table in p (clamped at its ends)."""
     # clamped, branch-free: at the top the last interval is extrapolated by at most one step;
     # an unsigned index (f >= 0) spares the compiled code numba's negative-index wraparound
-    f = min(max(pressure_pa * p[P_ETAB_INV_STEP], 0.0), p[P_ETAB_N] - 2.0)
+    f = min(max(pressure_pa * p[P_ETAB_INV_STEP], 0.0), p[P_ETAB_TOP])
     i = np.uint64(f)
     j = np.uint64(ETAB_START) + np.uint64(2) * i  # (value, slope) pairs: params.with_slopes
     return p[j] + (f - i) * p[j + np.uint64(1)]

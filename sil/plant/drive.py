@@ -32,8 +32,8 @@ def drive_update(p, omega, integral, reference, enable, reference_rpm, load_torq
         reference = 0.0
     t_max = p[P_DRV_TMAX]
     speed = abs(omega)
-    if speed > _MIN_SPEED_FOR_POWER_LIMIT_RAD_S:
-        t_max = min(t_max, p[P_DRV_PMAX] / speed)
+    if speed > _MIN_SPEED_FOR_POWER_LIMIT_RAD_S and t_max * speed > p[P_DRV_PMAX]:
+        t_max = p[P_DRV_PMAX] / speed  # the power limit binds (a division only then)
     error = reference - omega
     demand = p[P_DRV_KP] * error + integral
     torque = min(max(demand, -t_max), t_max)

@@ -30,8 +30,8 @@ from sil.plant.belt import (belt_forces, belt_stress_mpa, drift_rate_mm_s, later
 from sil.plant.chamber import pressure_rate
 from sil.plant.drive import RPM_PER_RAD_S, drive_update
 from sil.plant.interface import OUTPUT_SIGNATURE, STEP_SIGNATURE
-from sil.plant.params import (A_AREA_DW, A_AREA_UP, A_INV_MASS, A_OFFSET, A_STROKE, A_VDEAD_DW, A_VDEAD_UP, A_VISC,
-                              P_ACT_EXT, P_ACT_INT, P_ATM_PA, P_BELT_LENGTH, P_BRAKE_GRIP_DRY, P_BRAKE_GRIP_WET,
+from sil.plant.params import (A_AREA_DW, A_AREA_UP, A_ATM_FORCE, A_INV_MASS, A_OFFSET, A_STROKE, A_V_DW_FULL,
+                              A_VDEAD_UP, A_VISC, P_ACT_EXT, P_ACT_INT, P_ATM_PA, P_BELT_LENGTH, P_BRAKE_GRIP_DRY, P_BRAKE_GRIP_WET,
                               P_CAV_PA, P_ETA_CENTRE_MM, P_ETA_RUNOFF_MM, P_MECH_OMEGA_MAX, P_ORIFICE_STIFFNESS,
                               P_PULL_GRIP_DRY, P_PULL_GRIP_WET, P_QTAB_MAX_RATIO, P_ROLLER_R, P_SUBSTEPS,
                               STABLE_STEP)
@@ -40,7 +40,7 @@ from sil.plant.piston import (PIN_EXTENDED, PIN_FREE, PIN_RETRACTED, event_fract
 from sil.plant.sensors import (NOISE_MICROMETER, NOISE_P_DW_EXT, NOISE_P_DW_INT, NOISE_P_UP_EXT,
                                NOISE_P_UP_INT, NOISE_POS_EXT, NOISE_POS_INT, NOISE_BLOCK, NOISE_SPEED,
                                draw_noise, measured_lateral_mm, measured_position_mm, measured_pressure_bar,
-                               measured_speed_rpm, ripple_mm)
+                               measured_speed_rpm, pressure_bias_bar, ripple_mm)
 from sil.plant.tyre import tyre_forces
 from sil.plant.valve import opening_flows, spool_rate, valve_opening
 
@@ -143,10 +143,10 @@ def _actuator_rates(p, base, pos, vel, p_up, p_dw, opening, f_belt, pinned):
         d_vel = 0.0
     else:
         # absolute pressures: atmosphere pushes back on the rod's cross-section
-        active = p_up * area_up - p_dw * area_dw - p[P_ATM_PA] * (area_up - area_dw) - f_belt - p[base + A_VISC] * vel
+        active = p_up * area_up - p_dw * area_dw - p[base + A_ATM_FORCE] - f_belt - p[base + A_VISC] * vel
         d_vel = (active - friction_force(p, base, vel, active)) * p[base + A_INV_MASS]
     v_up = p[base + A_VDEAD_UP] + area_up * pos
-    v_dw = p[base + A_VDEAD_DW] + area_dw * (p[base + A_STROKE] - pos)
+    v_dw = p[base + A_V_DW_FULL] - area_dw * pos
     # one division for both chambers, early: it would otherwise end each rate's dependency chain
     inv_both = 1.0 / (v_up * v_dw)
     d_up = pressure_rate(p, p_up, v_dw * inv_both, q_up - area_up * vel)
@@ -313,8 +313,8 @@ def _dense_weights(h, theta):
 @njit(cache=True, inline="always")
 def _active(p, base, s, f_belt):
     """Net force on a piston before friction [N] (pressures, belt, viscous)."""
-    return (s[2] * p[base + A_AREA_UP] - s[3] * p[base + A_AREA_DW] - p[P_ATM_PA] * (p[base + A_AREA_UP] - p[base + A_AREA_DW])
-            - f_belt - p[base + A_VISC] * s[1])
+    return (s[2] * p[base + A_AREA_UP] - s[3] * p[base + A_AREA_DW] - p[base + A_ATM_FORCE] - f_belt
+            - p[base + A_VISC] * s[1])
 
 
 @njit(cache=True, inline="always")
@@ -511,6 +511,7 @@ def refresh(x, u, p):
 def output(x, u, p, t_s, y):
     """Write the plant's signals into y (see OUTPUTS; pressures gauge, bar)."""
     atm = p[P_ATM_PA]
+    bias = pressure_bias_bar(p, t_s)
     pos_e = x[X_EXT + XA_POS]
     pos_i = x[X_INT + XA_POS]
     y[Y_POS_EXT] = 1e3 * pos_e
@@ -534,10 +535,10 @@ def output(x, u, p, t_s, y):
     y[Y_CAV_COUNT] = x[X_CAV_COUNT]
     y[Y_POS_EXT_MEAS] = measured_position_mm(p, y[Y_POS_EXT], x[noise + NOISE_POS_EXT])
     y[Y_POS_INT_MEAS] = measured_position_mm(p, y[Y_POS_INT], x[noise + NOISE_POS_INT])
-    y[Y_PUP_EXT_MEAS] = measured_pressure_bar(p, y[Y_PUP_EXT], x[noise + NOISE_P_UP_EXT], t_s)
-    y[Y_PDW_EXT_MEAS] = measured_pressure_bar(p, y[Y_PDW_EXT], x[noise + NOISE_P_DW_EXT], t_s)
-    y[Y_PUP_INT_MEAS] = measured_pressure_bar(p, y[Y_PUP_INT], x[noise + NOISE_P_UP_INT], t_s)
-    y[Y_PDW_INT_MEAS] = measured_pressure_bar(p, y[Y_PDW_INT], x[noise + NOISE_P_DW_INT], t_s)
+    y[Y_PUP_EXT_MEAS] = measured_pressure_bar(p, y[Y_PUP_EXT], x[noise + NOISE_P_UP_EXT], bias)
+    y[Y_PDW_EXT_MEAS] = measured_pressure_bar(p, y[Y_PDW_EXT], x[noise + NOISE_P_DW_EXT], bias)
+    y[Y_PUP_INT_MEAS] = measured_pressure_bar(p, y[Y_PUP_INT], x[noise + NOISE_P_UP_INT], bias)
+    y[Y_PDW_INT_MEAS] = measured_pressure_bar(p, y[Y_PDW_INT], x[noise + NOISE_P_DW_INT], bias)
     y[Y_SPEED_MEAS] = measured_speed_rpm(p, rpm, x[noise + NOISE_SPEED])
     # gauge pressures times areas, as the bench (and the PLC) estimate the thrust
     y[Y_THRUST_EXT] = (x[X_EXT + XA_PUP] - atm) * p[P_ACT_EXT + A_AREA_UP] - (x[X_EXT + XA_PDW] - atm) * p[P_ACT_EXT + A_AREA_DW]

@@ -318,7 +318,11 @@ P_EDGE_STRESS = 59  # tight-side stress per m of stretch at a belt edge [MPa/m] 
 P_VALVE_INV_TR = 60  # 1/Pa, 1 / P_VALVE_TR (the orifice law's cubic multiplies, not divides)
 P_POS_INV_RES = 61  # 1/mm, 1 / P_POS_RES_MM (0 without rounding): the sensors multiply, not divide
 P_MIC_INV_RES = 62  # 1/mm, 1 / P_MIC_RES_MM (0 without rounding)
-P_ACT_EXT = 63  # start of the external actuator's block
+P_ETAB_TOP = 63  # P_ETAB_N - 2: where the E_ef table's last interval starts (its lookups clamp there)
+P_BELT_K_THIRD = 64  # N/m, K / 3: the taut belt's direct stiffness on one cylinder (belt.belt_forces)
+P_BELT_K_SIXTH = 65  # N/m, K / 6: its cross stiffness
+P_BELT_K_WRAP_QUARTER = 66  # N, K w / 4: what the wrap travel takes off each taut reaction
+P_ACT_EXT = 67  # start of the external actuator's block
 # actuator block (offsets from P_ACT_EXT / P_ACT_INT)
 A_AREA_UP = 0  # m^2
 A_AREA_DW = 1  # m^2
@@ -332,11 +336,17 @@ A_FS = 8  # N
 A_VSW_LO = 9  # m/s
 A_VSW_INV = 10  # 1 / (switch width) [s/m]
 A_OFFSET = 11  # %
-A_GAIN_A = 12  # valve gain times port A gain
-A_GAIN_B = 13  # valve gain times port B gain
-A_LEAK_G = 14  # m^3/s/Pa, laminar conductance of each leakage land at null
+A_K_A = 12  # m^3/s per sqrt(Pa) per % of q: port A's orifice coefficient, 0.01 K x valve gain x port A gain
+A_K_B = 13  # the same for port B
+A_LEAK_SUM = 14  # m^3/s: G (p_s + p_t), G the laminar conductance of each leakage land at null
 A_CONTACT = 15  # m, belt contact position
-ACT_BLOCK = 16
+A_LEAK_DIFF = 16  # m^3/s: G (p_s - p_t)
+A_LEAK_2G = 17  # m^3/s/Pa: 2 G, the leakage's conductance to each port
+A_ATM_FORCE = 18  # N: atmosphere on the rod's cross-section, p_atm (S_up - S_dw)
+A_V_DW_FULL = 19  # m^3: the rod chamber's volume at x = 0, dead plus swept
+ACT_BLOCK = 20
+# (the A_K_*, A_LEAK_*, A_ATM_FORCE and A_V_DW_FULL slots are derived: the kernels read products
+# once computed here instead of forming them at every evaluation)
 P_ACT_INT = P_ACT_EXT + ACT_BLOCK
 P_TABLES = P_ACT_INT + ACT_BLOCK  # the four tables follow; the fixed-size ones first, so that
 # the kernels address them by compile-time constants
@@ -368,6 +378,7 @@ def to_vector(params: PlantParams) -> np.ndarray:
     # the order of QTAB_START, NTAB_START, RTAB_START, ETAB_START
     tables = (with_slopes(q_table), n_table, r_table, with_slopes(e_table))
     vec = np.zeros(P_TABLES + sum(t.size for t in tables))
+    valve_k = vt.rated_flow_l_min * LITRE_PER_MIN_M3_S / math.sqrt(vt.rated_pressure_drop_bar * BAR_PA)
     g = {
         P_SUBSTEPS: float(params.integration.substeps),
         P_SUPPLY_PA: supply_pa,
@@ -375,7 +386,7 @@ def to_vector(params: PlantParams) -> np.ndarray:
         P_ATM_PA: atm,
         P_CAV_PA: o.cavitation_pressure_bar_abs * BAR_PA,
         P_VALVE_OMEGA: 2.0 * math.pi * vt.bandwidth_hz,
-        P_VALVE_K: vt.rated_flow_l_min * LITRE_PER_MIN_M3_S / math.sqrt(vt.rated_pressure_drop_bar * BAR_PA),
+        P_VALVE_K: valve_k,
         P_VALVE_TR: vt.laminar_transition_bar * BAR_PA,
         P_VALVE_SQRT_TR: math.sqrt(vt.laminar_transition_bar * BAR_PA),
         P_VALVE_INV_TR: 1.0 / (vt.laminar_transition_bar * BAR_PA),
@@ -385,12 +396,16 @@ def to_vector(params: PlantParams) -> np.ndarray:
         P_QTAB_INV_STEP: (q_table.size - 1) / 100.0,
         P_ETAB_START: float(ETAB_START),
         P_ETAB_N: float(e_table.size),
+        P_ETAB_TOP: float(e_table.size - 2),
         P_ETAB_INV_STEP: 1.0 / e_step,
         P_NTAB_START: float(NTAB_START),
         P_NTAB_N: float(NOISE_TABLE_POINTS),
         P_ORIFICE_STIFFNESS: _orifice_stiffness_per_pct(params, e_table, supply_pa),
         P_MECH_OMEGA_MAX: _mechanical_omega_max(params, e_table, supply_pa),
         P_BELT_K: b.stiffness_n_per_m,
+        P_BELT_K_THIRD: b.stiffness_n_per_m / 3.0,
+        P_BELT_K_SIXTH: b.stiffness_n_per_m / 6.0,
+        P_BELT_K_WRAP_QUARTER: b.stiffness_n_per_m * b.wrap_travel_mm * 1e-3 / 4.0,
         P_BELT_WRAP: b.wrap_travel_mm * 1e-3,
         P_DRIFT_GAIN: b.drift_gain * b.roller_radius_m / b.length_m,
         P_MISALIGN_MM: b.structural_misalignment_mm,
@@ -454,10 +469,14 @@ def to_vector(params: PlantParams) -> np.ndarray:
             A_VSW_LO: cyl.friction_switch_low_mm_s * 1e-3,
             A_VSW_INV: 1.0 / ((cyl.friction_switch_high_mm_s - cyl.friction_switch_low_mm_s) * 1e-3),
             A_OFFSET: valve.offset_pct,
-            A_GAIN_A: valve.gain * valve.port_a_gain,
-            A_GAIN_B: valve.gain * valve.port_b_gain,
-            A_LEAK_G: leak_g,
+            A_K_A: 0.01 * valve_k * valve.gain * valve.port_a_gain,
+            A_K_B: 0.01 * valve_k * valve.gain * valve.port_b_gain,
+            A_LEAK_SUM: leak_g * (supply_pa + tank_pa),
+            A_LEAK_DIFF: leak_g * (supply_pa - tank_pa),
+            A_LEAK_2G: 2.0 * leak_g,
             A_CONTACT: contact_mm * 1e-3,
+            A_ATM_FORCE: atm * (area_up - area_dw),
+            A_V_DW_FULL: cyl.dead_volume_dw_cm3 * 1e-6 + area_dw * cyl.stroke_mm * 1e-3,
         }
         for offset, value in a.items():
             vec[base + offset] = value

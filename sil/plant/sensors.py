@@ -117,8 +117,14 @@ def measured_position_mm(p, true_mm, noise):
 
 
 @njit(cache=True, inline="always")
-def measured_pressure_bar(p, gauge_bar, noise, t_s):
-    return gauge_bar + p[P_P_OFFSET_BAR] + p[P_P_DRIFT_BAR_S] * t_s + p[P_P_NOISE_BAR] * noise
+def pressure_bias_bar(p, t_s):
+    """What every pressure channel adds at time t_s: its offset and its drift so far [bar]."""
+    return p[P_P_OFFSET_BAR] + p[P_P_DRIFT_BAR_S] * t_s
+
+
+@njit(cache=True, inline="always")
+def measured_pressure_bar(p, gauge_bar, noise, bias_bar):
+    return gauge_bar + bias_bar + p[P_P_NOISE_BAR] * noise
 
 
 @njit(cache=True, inline="always")

@@ -28,8 +28,8 @@ import math
 import numpy as np
 from numba import njit
 
-from sil.plant.params import (A_GAIN_A, A_GAIN_B, A_LEAK_G, A_OFFSET, CHARACTERISTIC_POINTS, P_LEAK_BAND_INV,
-                              P_QTAB_INV_STEP, P_SUPPLY_PA, P_TANK_PA, P_VALVE_K, P_VALVE_OMEGA, P_VALVE_INV_TR,
+from sil.plant.params import (A_K_A, A_K_B, A_LEAK_2G, A_LEAK_DIFF, A_LEAK_SUM, A_OFFSET, CHARACTERISTIC_POINTS,
+                              P_LEAK_BAND_INV, P_QTAB_INV_STEP, P_SUPPLY_PA, P_TANK_PA, P_VALVE_INV_TR, P_VALVE_OMEGA,
                               P_VALVE_SQRT_TR, P_VALVE_TR, QTAB_START)
 
 COMMAND_LIMIT_PCT = 100.0  # +-10 V: the valve electronics saturate there
@@ -73,16 +73,14 @@ def valve_opening(p, base, spool_pct, lock):
     if lock >= 0.5:
         return 0.0, 0.0, 0.0, 0.0, 0.0
     x = spool_pct - p[base + A_OFFSET]
-    k = 0.01 * p[P_VALVE_K] * flow_fraction(p, x)
+    q = flow_fraction(p, x)
     r = min(max(x * p[P_LEAK_BAND_INV], -1.0), 1.0)
-    g = p[base + A_LEAK_G]
-    g_open = g * (1.0 + r)  # P-A and B-T lands
-    g_close = g * (1.0 - r)  # A-T and P-B lands
-    # G_open (p_s - p_A) - G_close (p_A - p_t) = L_A - 2 G p_A, and alike for B
-    ps = p[P_SUPPLY_PA]
-    pt = p[P_TANK_PA]
-    return (p[base + A_GAIN_A] * k, p[base + A_GAIN_B] * k, g_open * ps + g_close * pt, g_close * ps + g_open * pt,
-            2.0 * g)
+    # the P-A and B-T lands conduct G (1 + r), the A-T and P-B lands G (1 - r), so that
+    # G (1 + r) (p_s - p_A) - G (1 - r) (p_A - p_t) = G (p_s + p_t) + r G (p_s - p_t) - 2 G p_A
+    # (and alike for B, with -r)
+    leak = r * p[base + A_LEAK_DIFF]
+    return (p[base + A_K_A] * q, p[base + A_K_B] * q, p[base + A_LEAK_SUM] + leak, p[base + A_LEAK_SUM] - leak,
+            p[base + A_LEAK_2G])
 
 
 @njit(cache=True, inline="always")

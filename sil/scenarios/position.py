@@ -9,7 +9,9 @@ Requirements (brief section 4, with the +-30 % command limit): a 5 mm
 step settles (5 %) within 0.16 s with overshoot < 10 %; the limit caps
 the speed near 40 mm/s, so 0.1 s holds only for steps under about 0.8 mm;
 a 10 mm/s ramp is tracked (type-2 loop) within 0.05 mm once the
-transient is over.
+transient is over. Settling is judged on the true position, with half a
+transducer count (0.005 mm) added to the 5 % band: the loop sees whole
+counts.
 """
 from __future__ import annotations
 
