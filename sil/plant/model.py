@@ -31,10 +31,10 @@ from sil.plant.chamber import pressure_rate
 from sil.plant.drive import RPM_PER_RAD_S, drive_update
 from sil.plant.interface import OUTPUT_SIGNATURE, STEP_SIGNATURE
 from sil.plant.params import (A_AREA_DW, A_AREA_UP, A_ATM_FORCE, A_INV_MASS, A_OFFSET, A_STROKE, A_V_DW_FULL,
-                              A_VDEAD_UP, A_VISC, P_ACT_EXT, P_ACT_INT, P_ATM_PA, P_BELT_LENGTH, P_BRAKE_GRIP_DRY, P_BRAKE_GRIP_WET,
-                              P_CAV_PA, P_ETA_CENTRE_MM, P_ETA_RUNOFF_MM, P_MECH_OMEGA_MAX, P_ORIFICE_STIFFNESS,
-                              P_PULL_GRIP_DRY, P_PULL_GRIP_WET, P_QTAB_MAX_RATIO, P_ROLLER_R, P_SUBSTEPS,
-                              STABLE_STEP)
+                              A_VDEAD_UP, A_VISC, P_ACT_EXT, P_ACT_INT, P_ATM_PA, P_BELT_LENGTH, P_BRAKE_GRIP_DRY,
+                              P_BRAKE_GRIP_WET, P_CAV_PA, P_ETA_CENTRE_MM, P_ETA_RUNOFF_MM, P_MECH_OMEGA_MAX,
+                              P_ORIFICE_STIFFNESS, P_PULL_GRIP_DRY, P_PULL_GRIP_WET, P_QTAB_MAX_RATIO, P_ROLLER_R,
+                              P_SUBSTEPS, STABLE_STEP)
 from sil.plant.piston import (PIN_EXTENDED, PIN_FREE, PIN_RETRACTED, event_fraction, friction_force, next_pin,
                               pin_at_event)
 from sil.plant.sensors import (NOISE_MICROMETER, NOISE_P_DW_EXT, NOISE_P_DW_INT, NOISE_P_UP_EXT,

@@ -40,8 +40,8 @@ ONE_COUNT_PCT = 100.0 / 32767.0  # one EL4132 count
 SERIES_WIDTHS_MM = (0.4, 0.6, 0.75, 1.0, 2.0, 5.0, 10.0)  # 5 % of 0.4 mm is two transducer counts
 # The loop reads whole transducer counts, so settling is judged with half a count added to the 5 %
 # band (metrics.step_metrics): without it, the 0.4 mm step's verdict fell to the noise realization,
-# which parks the piston up to 0.0014 mm (a seventh of a count) outside a 0.02 mm band in about one
-# run of five (120 noise seeds; the worst error 0.1 s after the step was 0.0214 mm).
+# which parks the piston up to 0.0014 mm (a seventh of a count) outside a 0.02 mm band in 22..28 %
+# of runs (120 noise seeds, two noise generators; the worst error 0.1 s after the step: 0.0214 mm).
 POSITION_COUNT_MM = PlantParams().sensors.position_resolution_mm
 SERIES_HOLD_S = 0.6  # each step of the series is held this long
 RAMP_RATE_MM_S = 10.0  # brief 4: "10 mm/s must track"
