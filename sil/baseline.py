@@ -204,8 +204,8 @@ def _advance(x: np.ndarray, u: np.ndarray, p: np.ndarray, t: float, period_s: fl
     lock_e, lock_i = u[model.U_LOCK_EXT], u[model.U_LOCK_INT]
 
     def rhs(_t: float, state: np.ndarray) -> np.ndarray:
-        r_e, r_i = model.rates_with_spool(p, tuple(state[:_FAST_STATES]), tuple(state[_FAST_STATES:]), cmd_e, cmd_i,
-                                lock_e, lock_i, pins[0], pins[1])
+        r_e, r_i = model.rates_with_spool(p, tuple(state[:_FAST_STATES]), tuple(state[_FAST_STATES:]), cmd_e,
+                                          cmd_i, lock_e, lock_i, pins[0], pins[1])
         return np.array(r_e[:_FAST_STATES] + r_i[:_FAST_STATES])
 
     before = np.concatenate([x[xb:xb + _FAST_STATES] for xb, _, _ in _ACTUATORS])

@@ -142,8 +142,7 @@ def _actuator_rates(p, base, pos, vel, p_up, p_dw, opening, f_belt, pinned):
         vel = 0.0
         d_vel = 0.0
     else:
-        # absolute pressures: atmosphere pushes back on the rod's cross-section
-        active = p_up * area_up - p_dw * area_dw - p[base + A_ATM_FORCE] - f_belt - p[base + A_VISC] * vel
+        active = _active(p, base, (pos, vel, p_up, p_dw), f_belt)
         d_vel = (active - friction_force(p, base, vel, active)) * p[base + A_INV_MASS]
     v_up = p[base + A_VDEAD_UP] + area_up * pos
     v_dw = p[base + A_V_DW_FULL] - area_dw * pos
@@ -312,7 +311,9 @@ def _dense_weights(h, theta):
 
 @njit(cache=True, inline="always")
 def _active(p, base, s, f_belt):
-    """Net force on a piston before friction [N] (pressures, belt, viscous)."""
+    """Net force on a piston in state s = (pos, vel, p_up, p_dw) before friction [N]: the
+    pressures (absolute: the atmosphere pushes back on the rod's cross-section), the belt,
+    the viscous damping."""
     return (s[2] * p[base + A_AREA_UP] - s[3] * p[base + A_AREA_DW] - p[base + A_ATM_FORCE] - f_belt
             - p[base + A_VISC] * s[1])
 

@@ -261,7 +261,7 @@ P_TANK_PA = 2  # absolute
 P_ATM_PA = 3
 P_CAV_PA = 4  # absolute cavitation clamp
 P_VALVE_OMEGA = 5  # rad/s, command-to-flow lag
-P_VALVE_K = 6  # m^3/s per sqrt(Pa) at 100 % flow (Qn / sqrt(35 bar))
+P_ETAB_TOP = 6  # P_ETAB_N - 2: where the E_ef table's last interval starts (its lookups clamp there)
 P_VALVE_TR = 7  # Pa, laminar transition of the orifice law
 P_VALVE_SQRT_TR = 8  # sqrt(Pa)
 P_LEAK_BAND_INV = 9  # 1 / leakage band [1/%]
@@ -318,17 +318,16 @@ P_EDGE_STRESS = 59  # tight-side stress per m of stretch at a belt edge [MPa/m] 
 P_VALVE_INV_TR = 60  # 1/Pa, 1 / P_VALVE_TR (the orifice law's cubic multiplies, not divides)
 P_POS_INV_RES = 61  # 1/mm, 1 / P_POS_RES_MM (0 without rounding): the sensors multiply, not divide
 P_MIC_INV_RES = 62  # 1/mm, 1 / P_MIC_RES_MM (0 without rounding)
-P_ETAB_TOP = 63  # P_ETAB_N - 2: where the E_ef table's last interval starts (its lookups clamp there)
-P_BELT_K_THIRD = 64  # N/m, K / 3: the taut belt's direct stiffness on one cylinder (belt.belt_forces)
-P_BELT_K_SIXTH = 65  # N/m, K / 6: its cross stiffness
-P_BELT_K_WRAP_QUARTER = 66  # N, K w / 4: what the wrap travel takes off each taut reaction
-P_ACT_EXT = 67  # start of the external actuator's block
+P_BELT_K_THIRD = 63  # N/m, K / 3: the taut belt's direct stiffness on one cylinder (belt.belt_forces)
+P_BELT_K_SIXTH = 64  # N/m, K / 6: its cross stiffness
+P_BELT_K_WRAP_QUARTER = 65  # N, K w / 4: what the wrap travel takes off each taut reaction
+P_ACT_EXT = 66  # start of the external actuator's block
 # actuator block (offsets from P_ACT_EXT / P_ACT_INT)
 A_AREA_UP = 0  # m^2
 A_AREA_DW = 1  # m^2
 A_STROKE = 2  # m
 A_VDEAD_UP = 3  # m^3
-A_VDEAD_DW = 4  # m^3
+A_V_DW_FULL = 4  # m^3: the rod chamber's volume at x = 0, dead plus swept
 A_INV_MASS = 5  # 1/kg
 A_VISC = 6  # N s/m
 A_FD = 7  # N
@@ -336,15 +335,14 @@ A_FS = 8  # N
 A_VSW_LO = 9  # m/s
 A_VSW_INV = 10  # 1 / (switch width) [s/m]
 A_OFFSET = 11  # %
-A_K_A = 12  # m^3/s per sqrt(Pa) per % of q: port A's orifice coefficient, 0.01 K x valve gain x port A gain
+A_K_A = 12  # m^3/s per sqrt(Pa) per % of q: 0.01 K x valve gain x port A gain, K = Qn / sqrt(35 bar)
 A_K_B = 13  # the same for port B
 A_LEAK_SUM = 14  # m^3/s: G (p_s + p_t), G the laminar conductance of each leakage land at null
 A_CONTACT = 15  # m, belt contact position
 A_LEAK_DIFF = 16  # m^3/s: G (p_s - p_t)
 A_LEAK_2G = 17  # m^3/s/Pa: 2 G, the leakage's conductance to each port
 A_ATM_FORCE = 18  # N: atmosphere on the rod's cross-section, p_atm (S_up - S_dw)
-A_V_DW_FULL = 19  # m^3: the rod chamber's volume at x = 0, dead plus swept
-ACT_BLOCK = 20
+ACT_BLOCK = 19
 # (the A_K_*, A_LEAK_*, A_ATM_FORCE and A_V_DW_FULL slots are derived: the kernels read products
 # once computed here instead of forming them at every evaluation)
 P_ACT_INT = P_ACT_EXT + ACT_BLOCK
@@ -386,7 +384,6 @@ def to_vector(params: PlantParams) -> np.ndarray:
         P_ATM_PA: atm,
         P_CAV_PA: o.cavitation_pressure_bar_abs * BAR_PA,
         P_VALVE_OMEGA: 2.0 * math.pi * vt.bandwidth_hz,
-        P_VALVE_K: valve_k,
         P_VALVE_TR: vt.laminar_transition_bar * BAR_PA,
         P_VALVE_SQRT_TR: math.sqrt(vt.laminar_transition_bar * BAR_PA),
         P_VALVE_INV_TR: 1.0 / (vt.laminar_transition_bar * BAR_PA),
@@ -461,7 +458,7 @@ def to_vector(params: PlantParams) -> np.ndarray:
             A_AREA_DW: area_dw,
             A_STROKE: cyl.stroke_mm * 1e-3,
             A_VDEAD_UP: cyl.dead_volume_up_cm3 * 1e-6,
-            A_VDEAD_DW: cyl.dead_volume_dw_cm3 * 1e-6,
+            A_V_DW_FULL: cyl.dead_volume_dw_cm3 * 1e-6 + area_dw * cyl.stroke_mm * 1e-3,
             A_INV_MASS: 1.0 / cyl.moving_mass_kg,
             A_VISC: cyl.viscous_damping_n_s_per_m,
             A_FD: cyl.dynamic_friction_n,
@@ -476,7 +473,6 @@ def to_vector(params: PlantParams) -> np.ndarray:
             A_LEAK_2G: 2.0 * leak_g,
             A_CONTACT: contact_mm * 1e-3,
             A_ATM_FORCE: atm * (area_up - area_dw),
-            A_V_DW_FULL: cyl.dead_volume_dw_cm3 * 1e-6 + area_dw * cyl.stroke_mm * 1e-3,
         }
         for offset, value in a.items():
             vec[base + offset] = value
