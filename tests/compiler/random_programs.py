@@ -87,7 +87,8 @@ class Generator:
     def has_var(self, text: str, scope: Scope) -> bool:
         """Does an expression text name a variable? (Literal-only arithmetic is folded by matiec and
         rejected when it overflows, so every operation keeps a variable in it.)"""
-        return any(word in scope.vars for word in re.findall(r"[A-Za-z_]\w*", text))
+        # a word after '#' or a digit is a digit of a based literal (16#4B), not a name
+        return any(word in scope.vars for word in re.findall(r"(?<![#\w])[A-Za-z_]\w*", text))
 
     def var_leaf(self, t: str, scope: Scope) -> str:
         return self.rng.choice(scope.of_type(t))
@@ -230,7 +231,7 @@ class Generator:
         return out
 
     def assignment(self, scope: Scope, indent: str, loop_vars: list[str]) -> list[str]:
-        targets = [n for n in scope.writable if n not in loop_vars]
+        targets = [n for n in sorted(scope.writable) if n not in loop_vars]  # sorted: a set's order varies by process
         name = self.rng.choice(targets)
         t = scope.vars[name]
         return [f"{indent}{name} := {self.expr(t, scope, self.rng.randint(1, 4))};"]
@@ -295,7 +296,7 @@ class Generator:
                     f"{self.expr('REAL', scope, 2)};"]
         if extra == 5 and "Fn" in scope.vars:
             # matiec's C links a call with VAR_IN_OUT only as the whole right-hand side of an assignment
-            target = r.choice([n for n in scope.writable if scope.vars[n] == "REAL"] or ["Out0"])
+            target = r.choice([n for n in sorted(scope.writable) if scope.vars[n] == "REAL"] or ["Out0"])
             if scope.vars.get(target) == "REAL":
                 return [f"{indent}{target} := {scope.vars['Fn']}({self.expr('DINT', scope, 2)}, "
                         f"{self.expr('REAL', scope, 2)}, N0);"]
