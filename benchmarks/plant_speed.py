@@ -21,7 +21,7 @@ from numba import njit
 
 from sil.plant import PlantParams, build_plant, seed_plant
 from sil.plant.equilibrium import positions_for_thrust, tensioned_state
-from sil.plant.model import (INPUTS, OUTPUTS, U_DRIVE_ENABLE, U_SPEED_REF_RPM, U_TYRE_FZ, U_TYRE_MU_Y,
+from sil.plant.model import (INPUTS, OUTPUTS, U_DRIVE_ENABLE, default_inputs, U_SPEED_REF_RPM, U_TYRE_FZ, U_TYRE_MU_Y,
                              U_TYRE_SLIP_DEG, U_VALVE_EXT, U_VALVE_INT, X_DRV_REFERENCE, X_OMEGA, output, step)
 from sil.rig.native import call_plant_output, call_plant_step
 
@@ -56,7 +56,7 @@ def _setup(params: PlantParams):
     pos_e, pos_i = positions_for_thrust(params, 40e3, 40e3)
     x, (hold_e, hold_i) = tensioned_state(params, pos_e, pos_i, plant.params)
     x[X_OMEGA] = x[X_DRV_REFERENCE] = SPEED_150_KM_H_RPM * 2.0 * math.pi / 60.0
-    u = np.zeros(len(INPUTS))
+    u = default_inputs()
     u[U_DRIVE_ENABLE] = 1.0
     u[U_SPEED_REF_RPM] = SPEED_150_KM_H_RPM
     u[U_TYRE_FZ], u[U_TYRE_SLIP_DEG], u[U_TYRE_MU_Y] = 5000.0, 2.0, 0.9

@@ -160,7 +160,7 @@ def run_baseline(params: PlantParams, coefficients: PositionLoopCoefficients,
     s = settings or BaselineSettings()
     plant = build_plant(params)
     p, x = plant.params.copy(), plant.x0.copy()
-    u = np.zeros(len(plant.inputs))  # locks open (0), drive off, no tyre
+    u = plant.default_inputs()  # locks open (0), drive off, no tyre
     y = np.zeros(len(plant.outputs))
     loops = [PositionLoop(coefficients, s.command_limit_pct) for _ in range(2)]
     tensioning: Tensioning | None = None

@@ -38,7 +38,7 @@ def build_plant(params: PlantParams | None = None) -> PlantModel:
     params = params or PlantParams()
     vector = to_vector(params)
     return PlantModel(PLANT_NAME, model.INPUTS, model.OUTPUTS, vector, initial_state(params, vector),
-                      model.step, model.output, model.step_c, model.output_c)
+                      model.step, model.output, model.step_c, model.output_c, model.default_inputs())
 
 
 def valve_velocity_table(params: PlantParams | None = None) -> list[dict]:

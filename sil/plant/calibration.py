@@ -19,7 +19,7 @@ import numpy as np
 from sil.plant.equilibrium import initial_state, tensioned_state
 from sil.plant.model import (INPUTS, U_DRIVE_ENABLE, U_LOCK_EXT, U_LOCK_INT, U_SPEED_REF_RPM, U_VALVE_EXT,
                              U_VALVE_INT, X_DRV_REFERENCE, X_OMEGA, Y_ETA_MEAS, Y_POS_EXT, Y_POS_INT,
-                             Y_SPEED_RPM, Y_THRUST_EXT, Y_THRUST_INT)
+                             Y_SPEED_RPM, Y_THRUST_EXT, Y_THRUST_INT, default_inputs)
 from sil.plant.params import P_DRIFT_GAIN, P_MISALIGN_MM, PlantParams, to_vector
 from sil.plant.sensors import seed_plant
 from sil.plant.simulate import run_scans
@@ -176,7 +176,7 @@ def drift_experiment(params: PlantParams, misalignments_mm: tuple[float, ...], s
         pos_i = params.belt.contact_int_mm + TENSIONED_TRAVEL_MM - 0.5 * dxi
         x, _ = tensioned_state(params, pos_e, pos_i, p)
         x[X_OMEGA] = x[X_DRV_REFERENCE] = speed_rpm * 2.0 * math.pi / 60.0  # already at speed
-        u = np.zeros(len(INPUTS))
+        u = default_inputs()
         u[U_LOCK_EXT] = u[U_LOCK_INT] = 1.0
         u[U_DRIVE_ENABLE] = 1.0
         u[U_SPEED_REF_RPM] = speed_rpm

@@ -4,7 +4,8 @@ its own speed loop, seen by the plant as a set-point input.
 Per scan (the drive is slow beside the hydraulics, so explicit Euler at the
 scan period is exact enough):
 
-    n_ref ramps towards roller_speed_ref_rpm at the acceleration limit
+    n_ref ramps towards roller_speed_ref_rpm, limited in magnitude to
+          drive_speed_limit_rpm (the PLC's limit input), at the acceleration limit
           (towards 0 at once when drive_enable is 0: the drive brakes)
     T     = PI(n_ref - n), limited to min(T_max, P_max / |omega|)
     J domega/dt = T - b omega - T_load,   T_load = F_xi R (the tyre)
@@ -22,10 +23,11 @@ _MIN_SPEED_FOR_POWER_LIMIT_RAD_S = 1.0  # below this the torque limit alone appl
 
 
 @njit(cache=True, inline="always")
-def drive_update(p, omega, integral, reference, enable, reference_rpm, load_torque_n_m, dt_s):
+def drive_update(p, omega, integral, reference, enable, reference_rpm, limit_rpm, load_torque_n_m, dt_s):
     """One scan of the drive: returns (omega [rad/s], integral [N m], ramped reference [rad/s], torque [N m])."""
     if enable >= 0.5:
-        target = reference_rpm / RPM_PER_RAD_S
+        limit = max(limit_rpm, 0.0)
+        target = min(max(reference_rpm, -limit), limit) / RPM_PER_RAD_S
         step = p[P_DRV_ACC] * dt_s
         reference += min(max(target - reference, -step), step)
     else:

@@ -51,6 +51,13 @@ class PlantModel:
     output: Any  # njit kernel output(x, u, p, t_s, y)
     step_c: Any  # numba cfunc wrapping step (STEP_SIGNATURE)
     output_c: Any  # numba cfunc wrapping output (OUTPUT_SIGNATURE)
+    input_defaults: np.ndarray | None = None  # inputs at rest (None: all 0.0)
+
+    def default_inputs(self) -> np.ndarray:
+        """A fresh input vector at the plant's rest values."""
+        if self.input_defaults is None:
+            return np.zeros(len(self.inputs))
+        return np.array(self.input_defaults, dtype=float)
 
     def input_index(self, name: str) -> int:
         return _index(self.inputs, name, f"plant {self.name!r} has no input")

@@ -23,6 +23,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from numba import carray, cfunc, njit
 
 from sil.plant.belt import (belt_forces, belt_stress_mpa, drift_rate_mm_s, lateral_grip_n, lateral_slip_mm_s,
@@ -49,9 +51,18 @@ INPUTS = (
     "valve_ext_pct", "valve_int_pct", "lock_ext", "lock_int", "drive_enable", "roller_speed_ref_rpm",
     "tyre_fz_n", "tyre_slip_angle_deg", "tyre_mu_x", "tyre_mu_y",
     "contact_wet",  # 1.0: wet belt-roller contact (belt.friction_wet), 0.0: dry
+    "drive_speed_limit_rpm",  # the drive's speed limit input: it takes the smaller of this and the set-point
 )
 (U_VALVE_EXT, U_VALVE_INT, U_LOCK_EXT, U_LOCK_INT, U_DRIVE_ENABLE, U_SPEED_REF_RPM,
- U_TYRE_FZ, U_TYRE_SLIP_DEG, U_TYRE_MU_X, U_TYRE_MU_Y, U_CONTACT_WET) = range(len(INPUTS))
+ U_TYRE_FZ, U_TYRE_SLIP_DEG, U_TYRE_MU_X, U_TYRE_MU_Y, U_CONTACT_WET, U_DRIVE_LIMIT_RPM) = range(len(INPUTS))
+DRIVE_UNLIMITED_RPM = 1.0e4  # the limit input's value when nothing drives it: far above the drive's reach
+
+
+def default_inputs() -> np.ndarray:
+    """Plant inputs at rest: valves centred, locks open, drive off, no tyre, the speed limit open."""
+    u = np.zeros(len(INPUTS))
+    u[U_DRIVE_LIMIT_RPM] = DRIVE_UNLIMITED_RPM
+    return u
 
 # ----------------------------------------------------------------------------- state
 XA_POS, XA_VEL, XA_PUP, XA_PDW, XA_SPOOL, XA_VOL_UP, XA_VOL_DW = range(7)
@@ -434,7 +445,7 @@ def _slow_update(x, u, p, dt_s):
     omega_before = x[X_OMEGA]
     omega, integral, reference, torque = drive_update(
         p, omega_before, x[X_DRV_INTEGRAL], x[X_DRV_REFERENCE], u[U_DRIVE_ENABLE], u[U_SPEED_REF_RPM],
-        f_xi * radius, dt_s)
+        u[U_DRIVE_LIMIT_RPM], f_xi * radius, dt_s)
     omega_mid = 0.5 * (omega_before + omega)
     x[X_OMEGA] = omega
     x[X_DRV_INTEGRAL] = integral

@@ -67,7 +67,7 @@ class Rig:
         self.codec = build_codec(self.layout, plant.outputs, plant.inputs)
         self.period_s = self.transport.tick_ns * 1e-9
         self.x = plant.x0.copy()
-        self.u = np.zeros(len(plant.inputs))
+        self.u = plant.default_inputs()
         self.y = np.zeros(len(plant.outputs))
         self.p = plant.params.copy()
         self.scan = 0

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from sil.plant import PlantParams, robust_params
-from sil.plant.model import INPUTS, OUTPUTS
+from sil.plant.model import INPUTS, OUTPUTS, default_inputs
 from sil.plant.params import to_vector
 from sil.plant.simulate import run_scans
 
@@ -24,8 +24,8 @@ def any_params(request) -> PlantParams:
 
 
 def inputs(**values: float) -> np.ndarray:
-    """A plant input vector, zero but for the named inputs."""
-    u = np.zeros(len(INPUTS))
+    """A plant input vector at rest (model.default_inputs) but for the named inputs."""
+    u = default_inputs()
     for name, value in values.items():
         u[INPUTS.index(name)] = value
     return u

@@ -105,11 +105,24 @@ class Loop:
         """Frequency response of `system` at omega [rad/s] (z = exp(j omega T) if discrete)."""
         return frequency_response(system, omega_rad_s)
 
+    def reference_filter(self, discrete: bool) -> ct.StateSpace | None:
+        """The controller's reference filter F (None: the reference enters the error as it is)."""
+        if self.design.reference_filter is None:
+            return None
+        return self.design.reference_filter_state_space() if discrete else self.design.reference_filter.ss()
+
+    def filtered(self, system: ct.StateSpace, discrete: bool) -> ct.StateSpace:
+        """system driven through the reference filter, where the controller has one."""
+        reference = self.reference_filter(discrete)
+        return system if reference is None else ct.series(reference, system)
+
     def output_per_reference(self, discrete: bool) -> ct.StateSpace:
-        """Reference -> controller output, C / (1 + C G) (with the delay in the discrete loop)."""
+        """Reference -> controller output, F C / (1 + C G) (with the delay in the discrete loop)."""
         if discrete:
-            return ct.feedback(self.design.state_space(), ct.series(self.delay(), self.discrete_plant()))
-        return ct.feedback(self.design.continuous.ss(), self.plant.ss())
+            loop = ct.feedback(self.design.state_space(), ct.series(self.delay(), self.discrete_plant()))
+        else:
+            loop = ct.feedback(self.design.continuous.ss(), self.plant.ss())
+        return self.filtered(loop, discrete)
 
 
 def frequency_response(system: ct.StateSpace, omega_rad_s: np.ndarray) -> np.ndarray:
@@ -227,7 +240,7 @@ class RippleResult:
 
     The loop itself does not depend on n (1/n schedule), but the ripple's
     frequency does (once per belt revolution) and so does the controller
-    gain in mm/mm (358.4/n at high frequency).
+    gain in mm/mm (its high-frequency gain over n).
     """
 
     speed_km_h: np.ndarray
@@ -362,7 +375,7 @@ def _step_metrics(t: np.ndarray, y: np.ndarray) -> tuple[float, float, float]:
 
 def _time_analysis(loop: Loop, discrete: bool, horizon_s: float, crossover_rad_s: float | None):
     system = loop.loop_system(discrete)
-    closed = ct.feedback(system, 1)
+    closed = loop.filtered(ct.feedback(system, 1), discrete)  # reference -> output
     t = _time_grid(horizon_s, discrete, loop.period_s)
     sampled = _sampled(closed, float(t[1] - t[0]))
     y = simulate(sampled, np.ones_like(t))
@@ -396,7 +409,7 @@ def _analyse(loop: Loop, discrete: bool, w: np.ndarray, horizon_s: float | None,
     s_db, s_w = _peak(lambda x: np.abs(1.0 / (1.0 + evaluate(x))), w)
     t_db, t_w = _peak(lambda x: np.abs(evaluate(x) / (1.0 + evaluate(x))), w)
     bandwidth = _bandwidth(lambda x: evaluate(x) / (1.0 + evaluate(x)), w)
-    stable, tau = _slowest_time_constant(ct.feedback(system, 1))
+    stable, tau = _slowest_time_constant(loop.filtered(ct.feedback(system, 1), discrete))
     time_metrics: dict[str, float | None] = dict.fromkeys(
         (
             "overshoot_pct",
@@ -522,7 +535,7 @@ class StepPrediction:
 
 def predict_step(loop: Loop, discrete: bool = True) -> StepPrediction:
     """Linear step prediction of one loop (discrete: at the task period with the delay)."""
-    continuous_tau = _slowest_time_constant(ct.feedback(loop.continuous_loop(), 1))[1]
+    continuous_tau = _slowest_time_constant(loop.filtered(ct.feedback(loop.continuous_loop(), 1), False))[1]
     if not math.isfinite(continuous_tau):
         raise ArithmeticError(f"{loop.key} loop is unstable: no step prediction")
     metrics, responses = _time_analysis(loop, discrete, HORIZON_TIME_CONSTANTS * continuous_tau, None)

@@ -26,7 +26,7 @@ from dataclasses import dataclass
 import control as ct
 import numpy as np
 
-from tools.design.models import FactoredTF, centring_controller_at_1rpm, position_controller
+from tools.design.models import FactoredTF, centring_controller_at_1rpm, centring_reference_filter, position_controller
 from tools.design.requirements import TASK_PERIOD_S
 
 __all__ = [
@@ -126,6 +126,18 @@ class ControllerDesign:
     fields: tuple[StField, ...]
     input_unit: str
     output_unit: str
+    # optional first-order filter F(s) = c / (s + c) of the reference ahead of the error,
+    # by Tustin: R_f[k] = reference_pole R_f[k-1] + reference_gain (r[k] + r[k-1])
+    reference_filter: FactoredTF | None = None
+    reference_pole: float = 0.0
+    reference_gain: float = 0.0
+
+    def reference_filter_state_space(self) -> ct.StateSpace | None:
+        """The reference filter's recursion as a discrete model r -> R_f (states R_f[k-1], r[k-1])."""
+        if self.reference_filter is None:
+            return None
+        a, g = self.reference_pole, self.reference_gain
+        return ct.ss([[a, g], [0.0, 0.0]], [[g], [1.0]], [[a, g]], [[g]], self.sample_period_s)
 
     def state_space(self) -> ct.StateSpace:
         """The recursion as a discrete state-space model e -> u (dt = sample period).
@@ -240,6 +252,14 @@ def centring_design(period_s: float = TASK_PERIOD_S) -> ControllerDesign:
         fields.append(StField(f"Pole{i}", pole, "-", f"(1 - p{i}*T/2) / (1 + p{i}*T/2), p{i} = {p:.6g} rad/s"))
         gain_meaning = f"(B{i}*T/2) / (1 + p{i}*T/2), B{i} = {b:.6g} rpm/s, on ErrorSum"
         fields.append(StField(f"Gain{i}", gain, "rpm", gain_meaning))
+    reference = centring_reference_filter()
+    (corner,) = -reference.poles_rad_s.real
+    half = period_s / 2.0
+    reference_pole = round_to_precision((1.0 - corner * half) / (1.0 + corner * half), precision)
+    reference_gain = round_to_precision(reference.gain * half / (1.0 + corner * half), precision)
+    fields.append(StField("ReferencePole", reference_pole, "-",
+                          f"(1 - c*T/2) / (1 + c*T/2), reference filter c / (s + c), c = {corner:.6g} rad/s"))
+    fields.append(StField("ReferenceGain", reference_gain, "-", "(c*T/2) / (1 + c*T/2), on r[k] + r[k-1]"))
     return ControllerDesign(
         key="centering",
         st_type="ST_CentringControllerDesign",
@@ -253,4 +273,7 @@ def centring_design(period_s: float = TASK_PERIOD_S) -> ControllerDesign:
         fields=tuple(fields),
         input_unit="mm/rpm",
         output_unit="mm",
+        reference_filter=reference,
+        reference_pole=reference_pole,
+        reference_gain=reference_gain,
     )

@@ -24,12 +24,14 @@ __all__ = [
     "BeltGeometry",
     "BELT",
     "DRIFT_GAIN_MM_S_PER_MM_RPM",
-    "HALF_MISALIGNMENT_FACTOR",
+    "MISALIGNMENT_FACTOR",
     "actuator_plant",
     "position_controller",
     "positioned_actuator",
     "centring_plant_per_rpm",
     "centring_controller_at_1rpm",
+    "brief_centring_controller_at_1rpm",
+    "centring_reference_filter",
 ]
 
 Polynomial = tuple[float, ...]
@@ -154,8 +156,10 @@ BELT = BeltGeometry()
 
 # Drift law eta_dot = 0.0146 n dxi (brief 3.5), n in rpm: [mm/s per mm per rpm].
 DRIFT_GAIN_MM_S_PER_MM_RPM = 0.0146
-# Only half of dxi_ref reaches one actuator (brief 4.1).
-HALF_MISALIGNMENT_FACTOR = 0.5
+# The application's control logic moves both actuators by half of dxi_ref in opposite
+# directions (FB_ControlLogic), so the roller's misalignment changes by dxi_ref itself.
+# (The brief's logic of 4.1 moved one actuator by half of it: a factor 0.5.)
+MISALIGNMENT_FACTOR = 1.0
 
 
 def actuator_plant() -> FactoredTF:
@@ -188,22 +192,51 @@ def positioned_actuator() -> FactoredTF:
 
 
 def centring_plant_per_rpm() -> FactoredTF:
-    """Gp(s) / n = 0.5 G_a_ctrl(s) 0.0146 / s: dxi_ref [mm] -> eta [mm], per rpm of n.
+    """Gp(s) / n = G_a_ctrl(s) 0.0146 / s: dxi_ref [mm] -> eta [mm], per rpm of n.
 
     The brief's Gp carries the factor n; the controller divides by n (gain
     schedule), so the loop is designed and analysed with Gp/n.
     """
     drift = FactoredTF("G_eta_dxi/n", DRIFT_GAIN_MM_S_PER_MM_RPM, (Factor((1.0,), (1.0, 0.0)),))
-    return positioned_actuator().times(drift, "Gp/n").scaled(HALF_MISALIGNMENT_FACTOR, "Gp/n")
+    return positioned_actuator().times(drift, "Gp/n").scaled(MISALIGNMENT_FACTOR, "Gp/n")
+
+
+# The application's centring controller (docs/design.md, "Centring"): a PI with two
+# roll-off poles, crossover about 1.5 rad/s, and a reference filter that cancels the
+# PI's zero, so the reference step does not overshoot while a misalignment error (a
+# step of drift rate at the plant's input) is integrated out within seconds; the
+# brief's controller below takes minutes for it (its zero at 0.02 rad/s).
+CENTRING_GAIN_RPM = 100.0  # high-frequency gain of the PI part [rpm]: crossover ~1.5 rad/s
+CENTRING_ZERO_RAD_S = 0.5  # PI zero: a third of the crossover (phase margin ~57 deg)
+CENTRING_ROLL_OFF_RAD_S = (10.0, 20.0)  # roll-off poles: quantisation noise and ripple harmonics
 
 
 def centring_controller_at_1rpm() -> FactoredTF:
-    """Gc_eta(s) n = 358.4 (s+0.2)(s+0.02) / (s (s+3.2)(s+0.32)).
+    """Gc_eta(s) n = 100 * 200 (s + 0.5) / (s (s + 10) (s + 20)).
 
     Maps the scheduled error e/n [mm/rpm] to dxi_ref [mm]; its gain is in rpm.
     """
+    p1, p2 = CENTRING_ROLL_OFF_RAD_S
     return FactoredTF(
         "Gc_eta*n",
+        CENTRING_GAIN_RPM * p1 * p2,
+        (Factor(_lead(CENTRING_ZERO_RAD_S), (1.0, 0.0)), Factor((1.0,), _lead(p1)), Factor((1.0,), _lead(p2))),
+    )
+
+
+def centring_reference_filter() -> FactoredTF:
+    """F(s) = 0.5 / (s + 0.5): the belt reference through a first-order lag at the PI's zero."""
+    return FactoredTF("F_eta", CENTRING_ZERO_RAD_S, (Factor((1.0,), _lead(CENTRING_ZERO_RAD_S)),))
+
+
+def brief_centring_controller_at_1rpm() -> FactoredTF:
+    """The brief's Gc_eta(s) n = 358.4 (s+0.2)(s+0.02) / (s (s+3.2)(s+0.32)), kept for comparison.
+
+    Designed for the brief's logic (factor 0.5); its integral action is slow
+    (zero at 0.02 rad/s): an unlearned misalignment takes minutes to integrate out.
+    """
+    return FactoredTF(
+        "Gc_eta*n (brief)",
         358.4,
         (Factor(_lead(0.2), (1.0, 0.0)), Factor(_lead(0.02), _lead(3.2)), Factor((1.0,), _lead(0.32))),
     )

@@ -18,6 +18,10 @@
    stress budget, FB_MisalignmentBudget) and never beyond
    +-Bench.MisalignmentLimit_mm (4 mm, brief 2). Anti-windup by clamping
    the integrator on whichever limit binds.
+   The reference goes through the design's first-order filter (at the
+   PI's zero) before the error: a reference step does not overshoot,
+   while a misalignment error meets the whole PI. The filter rests on the
+   reference when disabled, preset or first called.
    Hold freezes the states (sensor fault, ENABLE dropped); Preset loads
    PresetValue_mm into the integrator with the sections at rest (bumpless
    start from the misalignment the pistons have); not enabled: all states
@@ -42,6 +46,9 @@ END_VAR
 VAR
   Design : ST_CentringControllerDesign; (* coefficients from ttb design *)
   Bench : ST_BenchParameters; (* misalignment limit, roller diameter *)
+  RefFiltered_mm : LREAL; (* filtered belt reference [mm] *)
+  PreviousReference_mm : LREAL; (* reference of the previous scan [mm] *)
+  FilterStarted : BOOL; (* the reference filter has been set on the reference *)
   Integral_mm : LREAL; (* integrator state [mm] *)
   Section1_mm : LREAL; (* first first-order section [mm] *)
   Section2_mm : LREAL; (* second first-order section [mm] *)
@@ -79,6 +86,15 @@ END_IF;
 Upper_mm := REAL_TO_LREAL(MIN(MAX(LimitPositive_mm, 0.0), Bench.MisalignmentLimit_mm));
 Lower_mm := -REAL_TO_LREAL(MIN(MAX(LimitNegative_mm, 0.0), Bench.MisalignmentLimit_mm));
 
+IF NOT Enable OR Preset OR NOT FilterStarted THEN
+  FilterStarted := TRUE;
+  RefFiltered_mm := REAL_TO_LREAL(Reference_mm);
+ELSE
+  RefFiltered_mm := Design.ReferencePole * RefFiltered_mm
+    + Design.ReferenceGain * (REAL_TO_LREAL(Reference_mm) + PreviousReference_mm);
+END_IF;
+PreviousReference_mm := REAL_TO_LREAL(Reference_mm);
+
 IF NOT Enable THEN
   Integral_mm := 0.0;
   Section1_mm := 0.0;
@@ -102,7 +118,7 @@ ELSE
   ELSE
     BoundedSpeed_rpm := REAL_TO_LREAL(MIN(Speed_rpm, -StartSpeed_rpm));
   END_IF;
-  ScheduledError := (REAL_TO_LREAL(Reference_mm) - REAL_TO_LREAL(Position_mm)) / BoundedSpeed_rpm;
+  ScheduledError := (RefFiltered_mm - REAL_TO_LREAL(Position_mm)) / BoundedSpeed_rpm;
   ErrorSum := ScheduledError + PreviousScheduledError;
   PreviousScheduledError := ScheduledError;
   Section1_mm := Design.Pole1 * Section1_mm + Design.Gain1 * ErrorSum;

@@ -11,7 +11,12 @@
    lag at the crossover is 7 deg at 10 km/h and 0.5 deg at 150 km/h.
    Below MIN_SPEED_KM_H (where centring is frozen anyway) it passes the
    value through and keeps its states at the steady state of that value,
-   so switching it on gives no transient. *)
+   so switching it on gives no transient. It filters the deviation from
+   the belt's centre, not the reading itself: its coefficients change with
+   the speed every scan, and a state at rest for one speed is not at rest
+   for the next, which leaves a transient in proportion to the filtered
+   value (on the 13 mm reading, 2 mm during a spin-up at 60 rpm/s; on the
+   deviation, a fraction of it). *)
 FUNCTION_BLOCK FB_RippleNotch
 VAR_INPUT
   Value_mm : REAL; (* measured lateral position [mm] *)
@@ -24,8 +29,8 @@ VAR_OUTPUT
 END_VAR
 VAR
   Bench : ST_BenchParameters; (* roller diameter, belt length, task period *)
-  Input : LREAL; (* this scan's value [mm] *)
-  Output : LREAL; (* this scan's filtered value [mm] *)
+  Input : LREAL; (* this scan's deviation from the belt centre [mm] *)
+  Output : LREAL; (* this scan's filtered deviation [mm] *)
   State1 : LREAL; (* first delay state [mm] *)
   State2 : LREAL; (* second delay state [mm] *)
   Omega : LREAL; (* notch frequency [rad/s] *)
@@ -48,7 +53,7 @@ VAR CONSTANT
   TWO : LREAL := 2.0; (* Tustin's coefficient *)
 END_VAR
 
-Input := REAL_TO_LREAL(Value_mm);
+Input := REAL_TO_LREAL(Value_mm - Bench.BeltCentre_mm);
 BeltSpeed_m_s := ABS(Speed_rpm) / SECONDS_PER_MIN * PI * Bench.RollerDiameter_m;
 Frequency_Hz := BeltSpeed_m_s / Bench.BeltLength_m;
 Active := BeltSpeed_m_s * KM_H_PER_M_S >= MIN_SPEED_KM_H;
@@ -70,5 +75,5 @@ ELSE
   State2 := (B0 - A2) * Input;
   State1 := (B1 - A1) * Input + State2;
 END_IF;
-Filtered_mm := LREAL_TO_REAL(Output);
+Filtered_mm := LREAL_TO_REAL(Output) + Bench.BeltCentre_mm;
 END_FUNCTION_BLOCK

@@ -12,7 +12,11 @@
      READY/HOLD  references held where they were on entry
      MANUAL      references ramp (or step) to the HMI positions
      TENSIONING  FB_TensioningSequence
-     TENSIONED   FB_CentringController -> FB_ControlLogic (brief 4.1)
+     TENSIONED   FB_CentringController -> FB_ControlLogic (both pistons
+                 share dxi_ref); the drive's speed limited while the
+                 zero-drift misalignment is learned, held while the
+                 centring is at its budget, 0 when the belt cannot be
+                 held straight (FB_DriveSpeedLimit)
      RELEASING   FB_ReleaseSequence
      FAULT       measured positions held (the tension is kept, never
                  released while the belt may turn); an over-force is
@@ -28,8 +32,8 @@
    These safe states are the control system's duty, not a safety
    function: the hardwired emergency-stop chain (EStopOk) is the safety
    function; the PLC only follows it.
-   The minimum-tension positions, TensionDone and the position loops are
-   RETAIN: after a restart with the belt still tensioned the machine
+   The minimum-tension positions, TensionDone, the learned zero-drift
+   misalignment and the position loops are RETAIN: after a restart with the belt still tensioned the machine
    resumes in TENSIONED (HOLD without ENABLE) from the measured positions,
    without a jump. *)
 PROGRAM PRG_Main
@@ -66,6 +70,7 @@ VAR_EXTERNAL
   HmiPreloadForce_kN : REAL; (* tensioning preload force [kN] *)
   HmiCentrePosition_mm : REAL; (* belt lateral reference [mm] *)
   HmiTyreLoad_kN : REAL; (* declared tyre load [kN] *)
+  HmiBeltChanged : BOOL; (* operator: a new belt is fitted (forget the learned misalignment) *)
   BenchHeartbeat : UINT; (* the bench I/O node's heartbeat *)
   CommStatus : WORD; (* stale input frames, written on the PLC side *)
   ValveCmdExtRaw : INT; (* external valve command [EL4132 counts] *)
@@ -73,6 +78,7 @@ VAR_EXTERNAL
   LockOpenExt : BOOL; (* external lock valves energised (open) *)
   LockOpenInt : BOOL; (* internal lock valves energised (open) *)
   DriveEnable : BOOL; (* belt drive enable *)
+  DriveSpeedLimitRaw : INT; (* belt drive speed limit [EL4132 counts] *)
   TensionDone : BOOL; (* tensioning finished, positions stored *)
   StateCode : INT; (* supervisor state (F_BeltStateCode) *)
   FaultWord : DWORD; (* latched fault causes *)
@@ -88,6 +94,9 @@ VAR_EXTERNAL
   BeltLateral_mm : REAL; (* belt lateral position read [mm] *)
   RollerSpeed_rpm : REAL; (* roller speed read [rpm] *)
   PlcHeartbeat : UINT; (* the PLC's heartbeat, +1 every scan *)
+  MisalignmentLearned : BOOL; (* the zero-drift misalignment is learned *)
+  ZeroDriftDifference_mm : REAL; (* learned position difference ext - int of zero drift [mm] *)
+  ZeroDriftUncertainty_mm : REAL; (* its uncertainty [mm] *)
 END_VAR
 VAR RETAIN
   (* the position loops are retentive too: their integrators hold the valve
@@ -97,6 +106,10 @@ VAR RETAIN
   StoredXiMinExt_mm : REAL; (* minimum-tension position, external [mm] *)
   StoredXiMinInt_mm : REAL; (* minimum-tension position, internal [mm] *)
   TensionStored : BOOL; (* the stored positions belong to the tension on the belt *)
+  (* calibration of the bench, kept until the operator declares a belt change *)
+  LearnedZeroDrift_mm : REAL; (* position difference ext - int of zero drift [mm] *)
+  LearnedUncertainty_mm : REAL; (* its uncertainty [mm] *)
+  ZeroDriftLearned : BOOL; (* LearnedZeroDrift_mm holds a learned value *)
 END_VAR
 VAR
   Bench : ST_BenchParameters; (* machine data *)
@@ -111,7 +124,11 @@ VAR
   ThrustExt : FB_ThrustEstimate; (* thrust estimate, external *)
   ThrustInt : FB_ThrustEstimate; (* thrust estimate, internal *)
   Parameters : FB_OperatorParameters; (* operator parameters, range-checked *)
+  Supply : FB_SupplyEstimate; (* supply pressure at the cylinders, thrust budget *)
   Budget : FB_MisalignmentBudget; (* thrust and stress budget of dxi_ref *)
+  Learning : FB_MisalignmentLearning; (* zero-drift misalignment of this belt *)
+  SpeedLimit : FB_DriveSpeedLimit; (* the drive's speed limit: learning, degrading, refusing *)
+  BeltChangedEdge : R_TRIG; (* the operator's belt-change request *)
   Faults : FB_FaultMonitor; (* latched fault word *)
   Supervisor : FB_Supervisor; (* state machine *)
   Tensioning : FB_TensioningSequence; (* brief 4.2 *)
@@ -153,6 +170,10 @@ VAR
   FeedForwardPending : BOOL; (* a new tension: the zero-drift misalignment is still to be applied *)
   ReliefTargetExt_mm : REAL; (* where the external relief ramp goes [mm] *)
   ReliefTargetInt_mm : REAL; (* where the internal relief ramp goes [mm] *)
+  ForgetLearned : BOOL; (* a belt change accepted this scan *)
+  TensionedDifference_mm : REAL; (* stored position difference ext - int of the tension [mm] *)
+  NeededDxi_mm : REAL; (* dxi_ref of the learned zero-drift point [mm] *)
+  SpeedLimitCounts : REAL; (* speed limit in EL4132 counts before rounding *)
   Status : WORD; (* StatusWord being assembled *)
 END_VAR
 VAR CONSTANT
@@ -181,11 +202,15 @@ VAR CONSTANT
   RELIEF_RATE_MM_S : REAL := 1.0; (* over-force relief speed [mm/s] *)
   RELIEF_MARGIN_N : REAL := 5000.0; (* over-force relief ends this far inside the thrust budget [N] *)
   RESUME_TOLERANCE_MM : REAL := 0.5; (* restart: positions this close to the stored ones resume [mm] *)
-  DXI_PER_TRAVEL : REAL := 2.0; (* dxi_ref that advances one piston by 1 mm [mm/mm] *)
+  DRIVE_RPM_PER_COUNT : REAL := 0.030518509; (* speed limit output: 1000 rpm / 32767 counts = +10 V [rpm/count] *)
+  DRIVE_LIMIT_MAX_COUNTS : REAL := 32767.0; (* +10 V [counts] *)
   STATUS_RELEASE_REFUSED : WORD := 16#0200; (* a release request was refused *)
   STATUS_MANUAL_REFUSED : WORD := 16#0400; (* manual mode selected but not allowed *)
   STATUS_GRIP_LOW : WORD := 16#0800; (* not enough thrust for the tyre: drive inhibited *)
   STATUS_BUDGET_LIMIT : WORD := 16#1000; (* centring held at its thrust or stress budget *)
+  STATUS_LEARNING : WORD := 16#2000; (* drive held at the learning speed: zero-drift misalignment not learned *)
+  STATUS_SPEED_HELD : WORD := 16#4000; (* drive speed held: centring at its budget, belt off centre *)
+  STATUS_OUT_OF_REACH : WORD := 16#8000; (* the belt cannot be held straight: drive brought to 0 *)
 END_VAR
 
 (* ---- transducers ---- *)
@@ -241,9 +266,14 @@ ELSE
   RequiredThrust_N := Bench.GripFactorDry * Parameters.TyreLoadValue_N;
 END_IF;
 GripOk := ForcesValid AND (ThrustExt.Force_N + ThrustInt.Force_N >= RequiredThrust_N);
+(* the supply estimate needs the valves connected: locked chambers trap their pressures *)
+Supply(PressureUpExt_bar := PressureUpExtInput.Value, PressureDwExt_bar := PressureDwExtInput.Value,
+  PressureUpInt_bar := PressureUpIntInput.Value, PressureDwInt_bar := PressureDwIntInput.Value,
+  ExtConnected := ThrustExt.Valid AND LoopOnExt, IntConnected := ThrustInt.Valid AND LoopOnInt);
 Budget(ForceExt_N := ThrustExt.Force_N, ForceInt_N := ThrustInt.Force_N, ForcesValid := ForcesValid,
   PositionExt_mm := PositionExtInput.Value, PositionInt_mm := PositionIntInput.Value,
-  XiMinExt_mm := StoredXiMinExt_mm, XiMinInt_mm := StoredXiMinInt_mm, Speed_rpm := SpeedInput.Value);
+  XiMinExt_mm := StoredXiMinExt_mm, XiMinInt_mm := StoredXiMinInt_mm, Speed_rpm := SpeedInput.Value,
+  ThrustBudget_N := Supply.ThrustBudget_N);
 
 (* ---- faults (stall and no-contact from the previous scan) ---- *)
 Communication(Heartbeat := BenchHeartbeat, CommStatus := CommStatus);
@@ -304,7 +334,7 @@ IF Supervisor.Entered THEN
       HoldInt_mm := ReferenceInt_mm;
     STATE_TENSIONED:
       (* bumpless: the dxi_ref that the control logic turns into these references *)
-      PresetDxi_mm := DXI_PER_TRAVEL * ((ReferenceExt_mm - StoredXiMinExt_mm) - (ReferenceInt_mm - StoredXiMinInt_mm));
+      PresetDxi_mm := (ReferenceExt_mm - StoredXiMinExt_mm) - (ReferenceInt_mm - StoredXiMinInt_mm);
       IF PreviousState = STATE_TENSIONING THEN
         (* a new tension: the first spin-up starts from the bench's zero-drift misalignment *)
         FeedForwardPending := TRUE;
@@ -333,13 +363,24 @@ IF (State = STATE_RELEASING) AND Release.Done THEN
 END_IF;
 
 Notch(Value_mm := MicrometerInput.Value, Speed_rpm := SpeedInput.Value);
+(* a belt change is accepted with the roller stopped: what was learned belongs to the old belt *)
+BeltChangedEdge(CLK := HmiBeltChanged);
+ForgetLearned := BeltChangedEdge.Q AND BeltStopped;
+TensionedDifference_mm := StoredXiMinExt_mm - StoredXiMinInt_mm;
+IF ZeroDriftLearned THEN
+  NeededDxi_mm := LearnedZeroDrift_mm - TensionedDifference_mm;
+ELSE
+  NeededDxi_mm := Bench.MisalignmentPrior_mm;
+END_IF;
 (* the feed-forward is applied when the belt starts to turn after a new tension:
    at standstill the roller stays parallel, and below the centring speed the
-   belt would otherwise walk on the structural misalignment *)
+   belt would otherwise walk on the structural misalignment; learned, it is the
+   bench's own zero-drift point, else the source's figure (and the speed is held
+   low until it is learned) *)
 CentringPreset := (State = STATE_TENSIONED) AND Supervisor.Entered;
 IF (State = STATE_TENSIONED) AND FeedForwardPending AND SpeedValid AND NOT BeltStopped THEN
   FeedForwardPending := FALSE;
-  PresetDxi_mm := DXI_PER_TRAVEL * Bench.StructuralMisalignment_mm;
+  PresetDxi_mm := NeededDxi_mm;
   CentringPreset := TRUE;
 END_IF;
 Centring(Enable := State = STATE_TENSIONED,
@@ -348,6 +389,17 @@ Centring(Enable := State = STATE_TENSIONED,
   Reference_mm := Parameters.CentrePositionValue_mm, Position_mm := Notch.Filtered_mm,
   Speed_rpm := SpeedInput.Value, LimitPositive_mm := Budget.LimitPositive_mm,
   LimitNegative_mm := Budget.LimitNegative_mm);
+Learning(Run := (State = STATE_TENSIONED) AND Centring.Running, Forget := ForgetLearned,
+  Saturated := Centring.Saturated, Speed_rpm := SpeedInput.Value,
+  BeltReference_mm := Parameters.CentrePositionValue_mm, BeltPosition_mm := Notch.Filtered_mm,
+  PositionExt_mm := PositionExtInput.Value, PositionInt_mm := PositionIntInput.Value,
+  ZeroDrift_mm := LearnedZeroDrift_mm, Uncertainty_mm := LearnedUncertainty_mm, Learned := ZeroDriftLearned);
+SpeedLimit(Tensioned := (State = STATE_TENSIONED) AND TensionStored,
+  Reset := ForgetLearned OR (State = STATE_TENSIONING), Learned := ZeroDriftLearned,
+  Running := Centring.Running, Saturated := Centring.Saturated,
+  OutOfReach := ZeroDriftLearned AND ((NeededDxi_mm > Budget.LimitPositive_mm)
+    OR (-NeededDxi_mm > Budget.LimitNegative_mm)),
+  BeltError_mm := Learning.ErrorFiltered_mm, Speed_rpm := SpeedInput.Value);
 Logic(DxiRef_mm := Centring.DxiRef_mm, XiMinExt_mm := StoredXiMinExt_mm, XiMinInt_mm := StoredXiMinInt_mm);
 TransferExt(Enable := (State = STATE_TENSIONED) AND NOT Supervisor.Entered, Target_mm := Logic.RefExt_mm,
   Rate_mm_s := TRANSFER_RATE_MM_S, Initial_mm := ReferenceExt_mm);
@@ -424,6 +476,8 @@ ValveCmdExtRaw := F_ValveCommandToRaw(PositionExt.Command_pct);
 ValveCmdIntRaw := F_ValveCommandToRaw(PositionInt.Command_pct);
 LockOpenExt := LoopOnExt;
 LockOpenInt := LoopOnInt;
+SpeedLimitCounts := LIMIT(0.0, SpeedLimit.Limit_rpm / DRIVE_RPM_PER_COUNT, DRIVE_LIMIT_MAX_COUNTS);
+DriveSpeedLimitRaw := REAL_TO_INT(SpeedLimitCounts);
 DriveEnable := (State = STATE_TENSIONED) AND TensionStored AND NOT Faults.Faulted AND EStopOk AND HmiEnable
   AND SensorsValid AND LateralInside AND GripOk;
 TensionDone := TensionStored;
@@ -434,6 +488,9 @@ IF Supervisor.ReleaseRefused THEN Status := Status OR STATUS_RELEASE_REFUSED; EN
 IF Supervisor.ManualRefused THEN Status := Status OR STATUS_MANUAL_REFUSED; END_IF;
 IF NOT GripOk THEN Status := Status OR STATUS_GRIP_LOW; END_IF;
 IF Centring.Saturated THEN Status := Status OR STATUS_BUDGET_LIMIT; END_IF;
+IF SpeedLimit.Learning THEN Status := Status OR STATUS_LEARNING; END_IF;
+IF SpeedLimit.Holding THEN Status := Status OR STATUS_SPEED_HELD; END_IF;
+IF SpeedLimit.Refused THEN Status := Status OR STATUS_OUT_OF_REACH; END_IF;
 StatusWord := Status;
 CentringRunning := Centring.Running;
 ForceExt_kN := ThrustExt.Force_N / N_PER_KN;
@@ -445,4 +502,7 @@ RefInt_mm := ReferenceInt_mm;
 DxiRef_mm := Centring.DxiRef_mm;
 BeltLateral_mm := MicrometerInput.Value;
 RollerSpeed_rpm := SpeedInput.Value;
+MisalignmentLearned := ZeroDriftLearned;
+ZeroDriftDifference_mm := LearnedZeroDrift_mm;
+ZeroDriftUncertainty_mm := LearnedUncertainty_mm;
 END_PROGRAM
