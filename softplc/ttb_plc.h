@@ -8,7 +8,7 @@
 #include <stdint.h>
 
 #ifndef TTB_ABI_VERSION_EXPECTED
-#define TTB_ABI_VERSION_EXPECTED 1
+#define TTB_ABI_VERSION_EXPECTED 3
 #endif
 
 typedef struct ttb_plc {
@@ -20,6 +20,7 @@ typedef struct ttb_plc {
     int64_t (*tick_ns)(void);
     int64_t (*time_ns)(void);
     void (*init)(void);
+    void (*warm_restart)(void); /* keeps the RETAIN variables and the clock */
     void (*step)(const uint8_t *in, uint8_t *out);
 } ttb_plc_t;
 

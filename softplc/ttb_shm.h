@@ -8,10 +8,11 @@
  *
  * Lockstep handshake (the rig drives the clock): the rig writes the inputs,
  * sets `command`, increments `in_seq` and wakes the PLC; the PLC runs one
- * scan (or the command), writes the outputs, sets `out_seq = in_seq` and
- * wakes the rig. Free-running: the PLC scans on the wall clock; the rig
- * increments `in_seq` whenever it publishes inputs, the PLC `out_seq`
- * after each scan. Both areas are written under a sequence lock
+ * scan (or the command: a cold start, a warm restart, stop), writes the
+ * outputs, sets `out_seq = in_seq` and wakes the rig; a command it does not
+ * know fails the soft-PLC (state FAILED, with the reason). Free-running:
+ * the PLC scans on the wall clock; the rig increments `in_seq` whenever it
+ * publishes inputs, the PLC `out_seq` after each scan. Both areas are written under a sequence lock
  * (`in_lock`, `out_lock`: odd while being written), so a reader never
  * sees half an image.
  *
@@ -31,7 +32,7 @@
 #include <stdint.h>
 
 #define TTB_SHM_MAGIC 0x314D48535F425454ULL /* "TTB_SHM1", little endian */
-#define TTB_SHM_VERSION 2u
+#define TTB_SHM_VERSION 3u /* 3: TTB_CMD_WARM_RESTART */
 #define TTB_CACHE_LINE_BYTES 64
 #define TTB_OWN_LINE __attribute__((aligned(TTB_CACHE_LINE_BYTES)))
 #define TTB_SHM_AREA_ALIGN 64u
@@ -39,7 +40,10 @@
 #define TTB_SHM_NAME_PREFIX "/ttb-"
 
 enum ttb_shm_mode { TTB_MODE_LOCKSTEP = 1, TTB_MODE_FREE = 2 };
-enum ttb_shm_command { TTB_CMD_SCAN = 0, TTB_CMD_INIT = 1, TTB_CMD_STOP = 2 };
+/* lockstep requests; INIT and WARM_RESTART run between two scans (no scan, no virtual time):
+ * INIT is a cold start (every variable initial, clock 0), WARM_RESTART keeps the RETAIN
+ * variables and the clock (ttb_warm_restart of the library); both zero the output area */
+enum ttb_shm_command { TTB_CMD_SCAN = 0, TTB_CMD_INIT = 1, TTB_CMD_STOP = 2, TTB_CMD_WARM_RESTART = 3 };
 enum ttb_plc_state {
     TTB_PLC_ABSENT = 0,  /* no soft-PLC attached yet */
     TTB_PLC_READY = 1,   /* attached, checked, waiting */

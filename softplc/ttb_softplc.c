@@ -70,6 +70,7 @@ int ttb_plc_load(ttb_plc_t *plc, const char *path, char *error, size_t error_byt
     TTB_BIND(tick_ns, "ttb_tick_ns");
     TTB_BIND(time_ns, "ttb_time_ns");
     TTB_BIND(init, "ttb_init");
+    TTB_BIND(warm_restart, "ttb_warm_restart");
     TTB_BIND(step, "ttb_step");
 #undef TTB_BIND
     plc->handle = handle;
@@ -148,11 +149,25 @@ static int run_lockstep(ttb_shm_t *shm, const char *name, const ttb_plc_t *plc, 
             ttb_seqlock_write(&header->out_lock, shm->output, out, header->output_size);
             publish_clock(header, plc, cycles);
             set_state(header, TTB_PLC_READY, NULL);
+        } else if (command == TTB_CMD_WARM_RESTART) {
+            /* the RETAIN variables and the clock run on, and so does the count of scans
+             * since the cold start; the next scan is the program's first scan again */
+            plc->warm_restart();
+            memset(out, 0, header->output_size);
+            ttb_seqlock_write(&header->out_lock, shm->output, out, header->output_size);
+            publish_clock(header, plc, cycles);
         } else if (command == TTB_CMD_STOP) {
             set_state(header, TTB_PLC_STOPPED, "stopped on request");
             ttb_store(&header->out_seq, seen);
             ttb_wake(header, &header->out_seq);
             return 0;
+        } else {
+            char text[MESSAGE_BYTES];
+            snprintf(text, sizeof text, "unknown request %u of the rig (segment header version %u): the rig and "
+                     "the soft-PLC were built from different sources", (unsigned)command, TTB_SHM_VERSION);
+            set_state(header, TTB_PLC_FAILED, text);
+            fprintf(stderr, "ttb-softplc: %s\n", text);
+            return EXIT_FAILED;
         }
         ttb_store(&header->out_seq, seen);
         ttb_wake(header, &header->out_seq);
