@@ -24,6 +24,13 @@ their signals as each signal's `on_fault` says.
 A frame with `cycle_ms` above the task period is sent when its content
 changes and at least every cycle_ms; it is stale when none was accepted
 for cycle_ms.
+
+Between two cycles the bench may restart the PLC (after CANopen NMT): a
+control frame (id CONTROL_ID, 2 bytes: command, node id; node 0 = every
+node) with CONTROL_WARM_RESTART restarts the PLC keeping its RETAIN
+variables; the node answers with its boot-up message (BOOT_UP_ID, 1 byte
+0) once done, and sends every one of its frames in the next cycle (the
+bench's outputs restart at 0), its counters running on.
 """
 from __future__ import annotations
 
@@ -32,10 +39,15 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from sil.errors import ConfigurationError
-from sil.io.definition import CAN_COUNTER_BITS, TYPE_RANGES, CanFrame
+from sil.io.definition import (CAN_BOOT_UP_ID, CAN_CONTROL_ID, CAN_COUNTER_BITS, CAN_PLC_NODE_ID, TYPE_RANGES,
+                               CanFrame)
 from sil.io.layout import ImageLayout, SignalSlot
 
 SYNC_BYTES = 4
+CONTROL_ID, BOOT_UP_ID, PLC_NODE_ID = CAN_CONTROL_ID, CAN_BOOT_UP_ID, CAN_PLC_NODE_ID
+CONTROL_BYTES = 2
+CONTROL_WARM_RESTART = 0x81  # CANopen NMT's "reset node" command specifier
+BOOT_UP_DATA = b"\x00"  # CANopen's boot-up message: state 0
 COUNTER_MODULO = 1 << CAN_COUNTER_BITS
 MAX_COUNTER_DELTA = 7  # a jump of more than this is an old frame arriving out of order
 # verdicts of FrameMonitor.receive
@@ -49,6 +61,18 @@ for _byte in range(256):
     for _ in range(8):
         _crc = ((_crc << 1) ^ 0x1D) & 0xFF if _crc & 0x80 else (_crc << 1) & 0xFF
     _CRC_TABLE.append(_crc)
+
+
+def control_data(command: int, node: int = PLC_NODE_ID) -> bytes:
+    """The payload of the bench's control frame."""
+    return bytes((command, node))
+
+
+def control_command(data: bytes) -> int | None:
+    """The command of a control frame for the PLC node (None: not for it, or malformed)."""
+    if len(data) != CONTROL_BYTES or data[1] not in (0, PLC_NODE_ID):
+        return None
+    return data[0]
 
 
 def crc8(data: bytes) -> int:
@@ -206,6 +230,10 @@ class FrameSender:
         if self.frame.cycle_scans <= 1 or self.last_payload is None:
             return True
         return self.scans_since_sent >= self.frame.cycle_scans or self.frame.payload(image) != self.last_payload
+
+    def restart(self) -> None:
+        """After a restart of its node: due in the next cycle whatever its content, counter running on."""
+        self.last_payload = None
 
     def pack(self, image: np.ndarray) -> bytes:
         self.counter = (self.counter + 1) % COUNTER_MODULO

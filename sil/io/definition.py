@@ -69,6 +69,11 @@ CAN_CLASSIC_LENGTH = 8
 CAN_FD_LENGTHS = (8, 12, 16, 20, 24, 32, 48, 64)
 CAN_MAX_STANDARD_ID = 0x7FF
 DEFAULT_SYNC_ID = 0x080  # the CANopen SYNC id: the bench's cycle trigger
+# the bench's control of the PLC node (a warm restart), after CANopen NMT: id 0, and the node's
+# boot-up answer on 0x700 + its node id; fixed ids, not to be used by frames or SYNC
+CAN_CONTROL_ID = 0x000
+CAN_PLC_NODE_ID = 1
+CAN_BOOT_UP_ID = 0x700 + CAN_PLC_NODE_ID
 DEFAULT_BITRATE = 1_000_000
 DEFAULT_DATA_BITRATE = 5_000_000  # CAN FD data phase
 
@@ -449,6 +454,8 @@ def _can_settings(path: Path, table: dict, tables: dict) -> CanSettings:
     fd = table.get("fd", False)
     if not isinstance(sync_id, int) or not 0 < sync_id <= CAN_MAX_STANDARD_ID:
         raise ConfigurationError(f"{path}:{line}: sync_id must be a standard CAN id (1..0x7FF)")
+    if sync_id == CAN_BOOT_UP_ID:
+        raise ConfigurationError(f"{path}:{line}: sync_id {sync_id:#x} is the PLC node's boot-up id")
     if not isinstance(fd, bool):
         raise ConfigurationError(f"{path}:{line}: fd must be true or false")
     rates = []
@@ -477,6 +484,8 @@ def _frame(path: Path, entry: dict, header: int, keys: dict[str, int], can: CanS
         raise fail("id", f"id of frame {name} must be a standard CAN id (1..0x7FF)")
     if frame_id == can.sync_id:
         raise fail("id", f"frame {name} uses id {frame_id:#x}, the bench's SYNC id")
+    if frame_id == CAN_BOOT_UP_ID:
+        raise fail("id", f"frame {name} uses id {frame_id:#x}, the PLC node's boot-up id")
     if sender not in CAN_SENDERS.values():
         raise fail("sender", f"sender of frame {name} must be one of {', '.join(CAN_SENDERS.values())}")
     cycle_ms = entry.get("cycle_ms", 1)

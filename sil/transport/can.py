@@ -11,7 +11,10 @@ Two set-ups, chosen by `interface` ("auto" picks the first where possible):
 Either way, per scan the rig's bench node sends the input frames that are
 due and SYNC; the PLC node checks them, scans and answers; the bench node
 checks the answer. This runs in Python per scan (slower than shm), through
-the Python callback the compiled loop calls by address.
+the Python callback the compiled loop calls by address. `warm_restart()`
+sends the bench's control frame between two cycles and waits for the PLC
+node's boot-up message (sil/io/canmap.py); `init()` is a cold start (a
+fresh soft-PLC process on SocketCAN).
 
 Faults: `inject(frame, kind, at_scan, count)` loses, delays, repeats or
 corrupts a frame; the PLC side sees a stale input frame in its comm-status
@@ -201,6 +204,15 @@ class CanTransport(Transport):
             self.gateway.reset()
         else:
             self._start_node()  # a fresh process is a cold start
+
+    def _warm_restart_internal(self) -> None:
+        # the control frame between two cycles; the PLC node answers with its boot-up message
+        serve = self.gateway.serve_control if self.gateway is not None else None
+        if not self.bench.restart_plc(self.timeout_s, serve):
+            returncode = self.process.poll() if self.process else None
+            how = f"exited ({returncode})" if returncode is not None else f"sent no boot-up within {self.timeout_s:g} s"
+            raise PeerLostError(f"the PLC's CAN node on {self.channel} {how} after the warm-restart request "
+                                f"(scan {self.scans})")
 
     def _exchange_internal(self, image_in: np.ndarray, image_out: np.ndarray) -> None:
         scan = self.scans

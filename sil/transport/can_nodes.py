@@ -13,6 +13,11 @@ frames up to SYNC, checks them, writes their signals into the PLC's input
 image; on SYNC closes the cycle (stale frames set their comm-status bit
 and keep or substitute their signals), runs one scan, sends its frames.
 
+A warm restart between two cycles: the bench sends the control frame,
+the PLC node restarts the PLC (RETAIN variables and clock kept), sends its
+boot-up message and, in the next cycle, every one of its frames; its input
+image, frame checks and counters run on (the terminals were not restarted).
+
 FaultPlan: frames to lose, delay (sent after SYNC: they arrive a cycle
 late), repeat (the previous transmission again instead of the new one) or
 corrupt (one payload bit flipped, CRC left as it was), at given scans.
@@ -25,7 +30,8 @@ import can
 import numpy as np
 
 from sil.errors import ConfigurationError, PeerLostError
-from sil.io.canmap import ACCEPTED, SYNC_BYTES, CanMap, FrameMap, FrameMonitor, FrameSender
+from sil.io.canmap import (ACCEPTED, BOOT_UP_DATA, BOOT_UP_ID, CONTROL_ID, CONTROL_WARM_RESTART, SYNC_BYTES, CanMap,
+                           FrameMap, FrameMonitor, FrameSender, control_command, control_data)
 
 FAULT_KINDS = ("lose", "delay", "repeat", "corrupt")
 
@@ -125,6 +131,23 @@ class BenchNode:
         self.receiver = _Receiver(can_map.plc_frames)
         self.stale_scans = {frame.frame_id: 0 for frame in can_map.plc_frames}
         self.cyclic_ids = {frame.frame_id for frame in can_map.plc_frames if frame.cycle_scans <= 1}
+        self.held: list[can.Message] = []  # frames that came while waiting for a boot-up, taken next cycle
+
+    def restart_plc(self, timeout_s: float, serve=None) -> bool:
+        """Send the warm-restart control frame; True once the PLC node's boot-up came within timeout_s.
+
+        serve: runs the PLC node in between (the virtual bus's gateway, in this process)."""
+        self.bus.send(can.Message(arbitration_id=CONTROL_ID, data=control_data(CONTROL_WARM_RESTART),
+                                  is_extended_id=False))
+        if serve is not None:
+            serve(timeout_s)
+        while True:
+            message = self.bus.recv(timeout=timeout_s)
+            if message is None:
+                return False
+            if message.arbitration_id == BOOT_UP_ID and not message.is_extended_id:
+                return True
+            self.held.append(message)
 
     def send_inputs(self, image_in: np.ndarray, scan: int) -> None:
         self.sender.send_due(image_in, scan)
@@ -141,7 +164,10 @@ class BenchNode:
         awaited = set(self.cyclic_ids) if wait else set()
         arrived = 0
         while True:
-            message = self.bus.recv(timeout=timeout_s if awaited else 0.0)
+            if self.held:
+                message = self.held.pop(0)
+            else:
+                message = self.bus.recv(timeout=timeout_s if awaited else 0.0)
             if message is None:
                 break
             arrived += 1
@@ -180,13 +206,7 @@ class PlcGateway:
 
     def run_cycle(self, timeout_s: float) -> None:
         """Take frames up to SYNC, then scan and answer."""
-        while True:
-            message = self.bus.recv(timeout=timeout_s)
-            if message is None:
-                raise PeerLostError(f"the PLC gateway saw no SYNC within {timeout_s:g} s (scan {self.scan})")
-            if message.arbitration_id == self.map.sync_id and not message.is_extended_id:
-                break
-            self.receiver.take(message, self.image_in)
+        self._take_until(self.map.sync_id, timeout_s, "SYNC")
         stale_bits = 0
         for frame in self.receiver.end_cycle():
             stale_bits |= 1 << frame.index
@@ -196,3 +216,30 @@ class PlcGateway:
         self.library.step_function(self.image_in.ctypes.data, self.image_out.ctypes.data)
         self.sender.send_due(self.image_out, self.scan, slow_first=True)
         self.scan += 1
+
+    def serve_control(self, timeout_s: float) -> None:
+        """Take frames up to the bench's control frame (carried out on the way)."""
+        self._take_until(CONTROL_ID, timeout_s, "control frame")
+
+    def _take_until(self, frame_id: int, timeout_s: float, what: str) -> None:
+        while True:
+            message = self.bus.recv(timeout=timeout_s)
+            if message is None:
+                raise PeerLostError(f"the PLC gateway saw no {what} within {timeout_s:g} s (scan {self.scan})")
+            if message.is_extended_id:
+                continue
+            if message.arbitration_id == CONTROL_ID:
+                self._control(bytes(message.data))
+            elif message.arbitration_id != self.map.sync_id:
+                self.receiver.take(message, self.image_in)
+            if message.arbitration_id == frame_id:
+                return
+
+    def _control(self, data: bytes) -> None:
+        if control_command(data) != CONTROL_WARM_RESTART:
+            return  # not for this node, or a command it does not know: no boot-up, the bench times out
+        self.library.warm_restart()
+        self.image_out[:] = 0
+        for sender in self.sender.senders:
+            sender.restart()
+        self.bus.send(can.Message(arbitration_id=BOOT_UP_ID, data=BOOT_UP_DATA, is_extended_id=False))
