@@ -161,6 +161,15 @@ int ttb_can_end_cycle(const ttb_can_frame_t *frame, ttb_can_monitor_t *monitor) 
 
 void ttb_can_sender_reset(ttb_can_sender_t *sender) { memset(sender, 0, sizeof *sender); }
 
+void ttb_can_sender_restart(ttb_can_sender_t *sender) { sender->has_payload = 0; }
+
+unsigned ttb_can_control_command(const uint8_t *data, int length) {
+    if (length != TTB_CAN_CONTROL_BYTES || (data[1] != 0u && data[1] != TTB_CAN_PLC_NODE_ID)) {
+        return 0;
+    }
+    return data[0];
+}
+
 int ttb_can_due(const ttb_can_frame_t *frame, ttb_can_sender_t *sender, const uint8_t *area) {
     uint8_t payload[TTB_CAN_MAX_FRAME_BYTES];
     sender->scans_since_sent++;

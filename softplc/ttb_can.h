@@ -7,6 +7,13 @@
  * holds and whose counter moved on by 1..7 (any, after an outage of more than
  * 7 cycles: it resynchronises), and calls a frame stale when it accepted none
  * within the frame's cycle.
+ *
+ * Between two cycles the bench may restart the PLC (after CANopen NMT): a
+ * control frame (TTB_CAN_CONTROL_ID, 2 bytes: command, node id; node 0 = every
+ * node) with TTB_CAN_CONTROL_WARM_RESTART restarts the PLC keeping its RETAIN
+ * variables; the node answers with its boot-up message (TTB_CAN_BOOT_UP_ID, 1
+ * byte 0) and sends every one of its frames in the next cycle, its counters
+ * running on. The ids are fixed (sil/io/definition.py refuses frames on them).
  */
 #ifndef TTB_CAN_H
 #define TTB_CAN_H
@@ -18,6 +25,12 @@
 
 #define TTB_CAN_MAX_FRAME_BYTES 64
 #define TTB_CAN_MAX_COUNTER_DELTA 7u
+#define TTB_CAN_CONTROL_ID 0x000u
+#define TTB_CAN_CONTROL_BYTES 2
+#define TTB_CAN_CONTROL_WARM_RESTART 0x81u /* CANopen NMT's "reset node" */
+#define TTB_CAN_PLC_NODE_ID 1u
+#define TTB_CAN_BOOT_UP_ID (0x700u + TTB_CAN_PLC_NODE_ID)
+#define TTB_CAN_BOOT_UP_BYTES 1
 
 enum ttb_can_verdict { TTB_CAN_ACCEPTED = 0, TTB_CAN_CORRUPT = 1, TTB_CAN_REPEATED = 2, TTB_CAN_OLD = 3 };
 
@@ -46,6 +59,10 @@ void ttb_can_monitor_reset(ttb_can_monitor_t *monitor);
 int ttb_can_receive(const ttb_can_frame_t *frame, ttb_can_monitor_t *monitor, const uint8_t *data, int length);
 int ttb_can_end_cycle(const ttb_can_frame_t *frame, ttb_can_monitor_t *monitor);
 void ttb_can_sender_reset(ttb_can_sender_t *sender);
+/* after a restart of the node: due in the next cycle whatever its content, counter running on */
+void ttb_can_sender_restart(ttb_can_sender_t *sender);
+/* the command of a control frame for the PLC node; 0: not for it, or malformed */
+unsigned ttb_can_control_command(const uint8_t *data, int length);
 int ttb_can_due(const ttb_can_frame_t *frame, ttb_can_sender_t *sender, const uint8_t *area);
 void ttb_can_send_pack(const ttb_can_frame_t *frame, ttb_can_sender_t *sender, const uint8_t *area, uint8_t *data);
 void ttb_can_write_comm_status(uint8_t *input_area, uint64_t stale_bits);

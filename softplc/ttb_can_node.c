@@ -5,7 +5,11 @@
  * is stale: its comm-status bit is set and its signals keep or substitute
  * their values), runs one scan and sends the PLC's frames that are due (the
  * slower ones first, so the bench knows the cycle is complete when the last
- * cyclic frame has arrived). Linux only: elsewhere it says so and fails.
+ * cyclic frame has arrived). A control frame of the bench between two
+ * cycles restarts the PLC keeping its RETAIN variables (ttb_warm_restart) and
+ * is answered with the boot-up message; the node's input image and frame
+ * checks run on, and every PLC frame is sent in the next cycle. Linux only:
+ * elsewhere it says so and fails.
  */
 #define _GNU_SOURCE
 #include "ttb_plc.h"
@@ -122,6 +126,23 @@ static int cycle(int fd, const ttb_plc_t *plc, uint8_t *in, uint8_t *out, ttb_ca
     return 0;
 }
 
+/* the bench's control frame: a warm restart of the PLC, answered with the boot-up message;
+ * another command, or one for another node, is ignored (the bench's wait for a boot-up times out) */
+static int control(int fd, const ttb_plc_t *plc, const uint8_t *data, int length, uint8_t *out,
+                   ttb_can_sender_t *senders, char *error, size_t error_bytes) {
+    static const uint8_t boot_up[TTB_CAN_BOOT_UP_BYTES] = {0};
+    int i;
+    if (ttb_can_control_command(data, length) != TTB_CAN_CONTROL_WARM_RESTART) {
+        return 0;
+    }
+    plc->warm_restart();
+    memset(out, 0, (size_t)plc->output_size());
+    for (i = 0; i < TTB_CAN_FRAME_COUNT; i++) {
+        ttb_can_sender_restart(&senders[i]);
+    }
+    return send_frame(fd, (uint16_t)TTB_CAN_BOOT_UP_ID, boot_up, TTB_CAN_BOOT_UP_BYTES, error, error_bytes);
+}
+
 int ttb_can_node_run(const ttb_plc_t *plc, const char *interface, int32_t owner_pid, volatile sig_atomic_t *stop,
                      char *error, size_t error_bytes) {
     ttb_can_monitor_t monitors[TTB_CAN_FRAME_COUNT > 0 ? TTB_CAN_FRAME_COUNT : 1];
@@ -172,6 +193,13 @@ int ttb_can_node_run(const ttb_plc_t *plc, const char *interface, int32_t owner_
         }
         if (frame.can_id == TTB_CAN_SYNC_ID) {
             if (cycle(fd, plc, in, out, monitors, senders, error, error_bytes) != 0) {
+                close(fd);
+                return 4;
+            }
+            continue;
+        }
+        if (frame.can_id == TTB_CAN_CONTROL_ID) {
+            if (control(fd, plc, frame.data, frame.len, out, senders, error, error_bytes) != 0) {
                 close(fd);
                 return 4;
             }

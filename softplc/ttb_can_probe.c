@@ -31,3 +31,35 @@ int32_t ttb_can_probe_receive(int32_t index, const uint8_t *data, int32_t length
 }
 
 int32_t ttb_can_probe_end_cycle(int32_t index) { return ttb_can_end_cycle(&ttb_can_frames[index], &probe_monitor); }
+
+/* the node's side of a warm restart: the control frame's command, and a sender after a restart */
+int32_t ttb_can_probe_control_command(const uint8_t *data, int32_t length) {
+    return (int32_t)ttb_can_control_command(data, length);
+}
+
+int32_t ttb_can_probe_ids(int32_t which) {
+    return which == 0 ? (int32_t)TTB_CAN_CONTROL_ID : which == 1 ? (int32_t)TTB_CAN_BOOT_UP_ID
+                                                                 : (int32_t)TTB_CAN_CONTROL_WARM_RESTART;
+}
+
+/* send frame `index` once, restart its sender, and say whether it is due again with the same area */
+int32_t ttb_can_probe_due_after_restart(int32_t index, const uint8_t *area, int32_t restart) {
+    ttb_can_sender_t sender;
+    uint8_t data[TTB_CAN_MAX_FRAME_BYTES];
+    ttb_can_sender_reset(&sender);
+    ttb_can_send_pack(&ttb_can_frames[index], &sender, area, data);
+    if (restart) {
+        ttb_can_sender_restart(&sender);
+    }
+    return ttb_can_due(&ttb_can_frames[index], &sender, area);
+}
+
+int32_t ttb_can_probe_counter_after_restart(int32_t index, const uint8_t *area) {
+    ttb_can_sender_t sender;
+    uint8_t data[TTB_CAN_MAX_FRAME_BYTES];
+    ttb_can_sender_reset(&sender);
+    ttb_can_send_pack(&ttb_can_frames[index], &sender, area, data);
+    ttb_can_sender_restart(&sender);
+    ttb_can_send_pack(&ttb_can_frames[index], &sender, area, data);
+    return sender.counter;
+}

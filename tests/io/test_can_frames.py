@@ -10,7 +10,8 @@ import cantools
 import numpy as np
 import pytest
 
-from sil.io.canmap import ACCEPTED, CORRUPT, OLD, REPEATED, FrameMonitor, build_can_map
+from sil.io.canmap import (ACCEPTED, BOOT_UP_ID, CONTROL_ID, CONTROL_WARM_RESTART, CORRUPT, OLD, REPEATED,
+                           FrameMonitor, FrameSender, build_can_map, control_command, control_data)
 from tools.iomap import project_layout
 from tools.iomap.dbc import dbc_text
 
@@ -92,7 +93,11 @@ def c_codec(softplc):
                                     ("ttb_can_probe_unpack", None, [i32, p, p]),
                                     ("ttb_can_probe_monitor_reset", None, []),
                                     ("ttb_can_probe_receive", i32, [i32, p, i32]),
-                                    ("ttb_can_probe_end_cycle", i32, [i32])):
+                                    ("ttb_can_probe_end_cycle", i32, [i32]),
+                                    ("ttb_can_probe_control_command", i32, [p, i32]),
+                                    ("ttb_can_probe_ids", i32, [i32]),
+                                    ("ttb_can_probe_due_after_restart", i32, [i32, p, i32]),
+                                    ("ttb_can_probe_counter_after_restart", i32, [i32, p])):
         function = getattr(library, name)
         function.restype, function.argtypes = restype, argtypes
     return library
@@ -151,3 +156,30 @@ def test_after_an_outage_longer_than_the_counter_window_the_receiver_resynchroni
         assert stale == c_stale == [False] + [True] * (gap - 1)
         assert monitor.receive(again) == expected
         assert C_VERDICTS[c_codec.ttb_can_probe_receive(index, again, len(again))] == expected
+
+
+def test_the_c_node_reads_the_restart_control_frame_as_the_bench_writes_it(c_codec):
+    """The soft-PLC's CAN node (SocketCAN, not run here without vcan) and the rig agree on the
+    warm restart's control frame: ids, command, node addressing."""
+    assert [c_codec.ttb_can_probe_ids(i) for i in range(3)] == [CONTROL_ID, BOOT_UP_ID, CONTROL_WARM_RESTART]
+    for data in (control_data(CONTROL_WARM_RESTART), control_data(CONTROL_WARM_RESTART, node=0),
+                 control_data(CONTROL_WARM_RESTART, node=2), bytes((CONTROL_WARM_RESTART,)), control_data(0x01)):
+        assert c_codec.ttb_can_probe_control_command(data, len(data)) == (control_command(data) or 0), data.hex()
+    assert control_command(control_data(CONTROL_WARM_RESTART, node=2)) is None, "another node's command"
+
+
+def test_after_a_restart_the_node_sends_a_frame_on_change_again_with_its_counter_running_on(c_codec, fixture_layout):
+    frame = next(f for f in build_can_map(fixture_layout).frames if f.cycle_scans > 1)  # sent on change
+    index = next(i for i in range(c_codec.ttb_can_probe_frame_count())
+                 if c_codec.ttb_can_probe_frame_id(i) == frame.frame_id)
+    image = np.zeros(fixture_layout.input_area_bytes, dtype=np.uint8)
+    for restart in (False, True):
+        sender = FrameSender(frame)
+        sender.pack(image)
+        if restart:
+            sender.restart()
+        due = sender.due(image)
+        assert due == restart, "unchanged content: due only after a restart"
+        assert bool(c_codec.ttb_can_probe_due_after_restart(index, image.ctypes.data, int(restart))) == due
+    sender.pack(image)
+    assert sender.counter == c_codec.ttb_can_probe_counter_after_restart(index, image.ctypes.data) == 2

@@ -13,12 +13,12 @@ import cantools
 import numpy as np
 import pytest
 
-from sil.errors import ConfigurationError
+from sil.errors import ConfigurationError, PeerLostError
 from sil.io.canmap import crc8
 from sil.plant.linear_actuator import build_linear_actuator
 from sil.rig import Rig
 from sil.transport.can import vcan_interfaces
-from tools.iomap.dbc import SYNC_NAME, dbc_text
+from tools.iomap.dbc import BOOT_UP_NAME, CONTROL_NAME, SYNC_NAME, dbc_text
 
 FAULT_SCAN = 60
 POS_EXT_BIT = 0  # BenchPosExt is the bench's first frame: comm-status bit 0
@@ -82,14 +82,20 @@ def test_captured_frames_decode_with_cantools_and_the_dbc_alone(open_fixture, fi
     database = cantools.database.load_string(dbc_text(fixture_layout), "dbc")
     transport = open_fixture("can", interface="virtual", capture=True)
     rig = holding_rig(transport)
-    rig.run(0.03)
+    rig.run(0.015)
+    rig.restart_plc(warm=True)
+    rig.run(0.015)
     frames = transport.captured()
     counters: dict[str, list[int]] = {}
     syncs = []
+    restart_frames = []
     position_mm = []
     for frame in frames:
         message = database.get_message_by_frame_id(frame.arbitration_id)
         decoded = message.decode(bytes(frame.data), decode_choices=False)
+        if message.name in (CONTROL_NAME, BOOT_UP_NAME):
+            restart_frames.append((len(syncs), message.name, decoded))
+            continue
         if message.name == SYNC_NAME:
             syncs.append(decoded["SyncCycle"])
             continue
@@ -99,11 +105,22 @@ def test_captured_frames_decode_with_cantools_and_the_dbc_alone(open_fixture, fi
         if message.name == "BenchPosExt":
             position_mm.append(decoded["PosExtRaw"])
     assert syncs == list(range(30))
+    assert restart_frames == [(15, CONTROL_NAME, {"ControlCommand": 0x81, "ControlNode": 1}),
+                              (15, BOOT_UP_NAME, {"BootUpState": 0})], "the restart between cycles 14 and 15"
     for name, values in counters.items():
         assert all((b - a) % 16 == 1 for a, b in zip(values, values[1:])), f"{name} counter {values}"
     assert len(counters["BenchPosExt"]) == 30 and len(counters["BenchRefExt"]) == 3, "1 ms frames and 10 ms frames"
     # what the bus carried is what the plant's transducer read, in mm
     assert position_mm == pytest.approx(list(np.round(rig.trace["pos_ext_mm"] * 100) / 100), abs=1e-9)
+
+
+def test_a_plc_node_that_does_not_answer_the_restart_is_reported(open_fixture):
+    transport = open_fixture("can", interface="virtual", timeout_s=0.2)
+    rig = holding_rig(transport)
+    rig.run(0.01)
+    transport.gateway._control = lambda data: None  # a node that ignores the control frame: no boot-up
+    with pytest.raises(PeerLostError, match="sent no boot-up within 0.2 s after the warm-restart request"):
+        rig.restart_plc(warm=True)
 
 
 def test_an_unknown_frame_or_fault_is_refused(open_fixture):
@@ -128,3 +145,10 @@ def test_on_vcan_the_soft_plc_is_the_plc_s_can_node(open_fixture):
     rig = holding_rig(transport)
     rig.run(0.1)
     assert rig.trace["HeartbeatSeen"][-1] == 100 and rig.trace["PlcHeartbeat"][-1] == 100
+    reference = holding_rig(open_fixture("can", interface="virtual"))
+    reference.run(0.1)
+    for each in (rig, reference):  # a warm restart of the soft-PLC node: as on the virtual bus, scan by scan
+        each.restart_plc(warm=True)
+        each.run(0.05)
+    for name in ("PlcHeartbeat", "HeartbeatSeen", "ValveCmdExtRaw", "CommStatusSeen"):
+        np.testing.assert_array_equal(rig.trace[name], reference.trace[name], err_msg=name)

@@ -106,6 +106,11 @@ def test_an_input_on_a_frame_the_plc_sends_is_refused(tmp_path):
     assert "A is an input of the PLC but frame F1 is sent by the plc" in message
 
 
+def test_a_frame_on_the_plc_node_s_boot_up_id_is_refused(tmp_path):
+    message = refused(tmp_path, CAN.replace("id = 0x101", "id = 0x701"))
+    assert "frame F1 uses id 0x701, the PLC node's boot-up id" in message
+
+
 def test_a_can_fd_frame_needs_fd(tmp_path):
     message = refused(tmp_path, CAN + "length = 64\n")
     assert "frame F1 of 64 bytes is a CAN FD frame: set fd = true in [can]" in message

@@ -3,7 +3,8 @@
 Nodes: BENCH (the I/O node: sensors, operator desk; the plant in the rig)
 and PLC. One message per [[can_frame]] with its signals (scale and offset
 from the definition's scaling, so a CAN tool shows engineering values),
-its rolling counter and CRC, and the bench's SYNC message. A frame decoded
+its rolling counter and CRC, the bench's SYNC message, and the restart's
+control frame and boot-up message (after CANopen NMT). A frame decoded
 with this file alone gives what the PLC sees.
 """
 from __future__ import annotations
@@ -15,7 +16,7 @@ from cantools.database.can import Signal as DbcSignal
 from cantools.database.can.formats.dbc import DbcAttribute, DbcAttributeDefinition, DbcSpecifics
 from cantools.database.conversion import BaseConversion
 
-from sil.io.canmap import SYNC_BYTES
+from sil.io.canmap import BOOT_UP_DATA, BOOT_UP_ID, CONTROL_BYTES, CONTROL_ID, CONTROL_WARM_RESTART, SYNC_BYTES
 from sil.io.definition import CAN_COUNTER_BITS, CAN_CRC_BITS, Signal
 from sil.io.layout import ImageLayout
 from tools.iomap.table import eng_range
@@ -24,6 +25,8 @@ NODES = {"bench": "BENCH", "plc": "PLC"}
 SIGNED = {"SINT", "INT", "DINT", "LINT"}
 SYNC_NAME = "BenchSync"
 SYNC_SIGNAL = "SyncCycle"
+CONTROL_NAME = "BenchPlcControl"
+BOOT_UP_NAME = "PlcBootUp"
 CRC_COMMENT = ("CRC-8 SAE J1850 (poly 0x1D, init 0xFF, xorout 0xFF) over the frame id (low byte, high byte) "
                "and every data byte but this last one")
 COUNTER_COMMENT = "rolling counter: +1 per transmission, mod 16"
@@ -61,6 +64,16 @@ def build_database(layout: ImageLayout) -> Database:
         signals=[_plain(SYNC_SIGNAL, 0, 8 * SYNC_BYTES, "cycle number of the bench (scan index)", NODES["plc"])],
         senders=[NODES["bench"]], cycle_time=definition.task_period_ms,
         comment="The bench's cycle trigger: sent after its frames; the PLC scans on it")]
+    messages.append(Message(
+        frame_id=CONTROL_ID, name=CONTROL_NAME, length=CONTROL_BYTES,
+        signals=[_plain("ControlCommand", 0, 8, f"{CONTROL_WARM_RESTART:#x}: warm restart (RETAIN kept)", NODES["plc"]),
+                 _plain("ControlNode", 8, 8, "node id of the PLC, 0: every node", NODES["plc"])],
+        senders=[NODES["bench"]],
+        comment="The bench restarts the PLC between two cycles (CANopen NMT reset node)"))
+    messages.append(Message(
+        frame_id=BOOT_UP_ID, name=BOOT_UP_NAME, length=len(BOOT_UP_DATA),
+        signals=[_plain("BootUpState", 0, 8, "0: booted", NODES["bench"])], senders=[NODES["plc"]],
+        comment="The PLC node's answer once restarted (CANopen boot-up); all its frames follow in the next cycle"))
     for frame in definition.frames:
         receiver = NODES["plc" if frame.sender == "bench" else "bench"]
         members = sorted(definition.frame_signals(frame), key=lambda s: s.can_bit)
