@@ -13,7 +13,8 @@ has it installed:
         assert abs(rig.plant_value("pos_ext_mm") - 10.0) < 0.05
 
 Options: `--ttb-backend builtin|matiec` (default $TTB_BACKEND or builtin),
-`--ttb-transport inproc|shm|can` (how the rig reaches the PLC; default inproc).
+`--ttb-transport inproc|shm|can` (how the rig reaches the PLC; default inproc; the rig's
+`restart_plc` works on each).
 When a test that used the fixture fails, its rigs' traces are written as
 CSV and PNG under the test's tmp_path and the paths are printed in the
 report.

@@ -62,6 +62,9 @@ def test_through_shared_memory(ttb_rig):
     rig = ttb_rig()
     rig.run(0.01)
     assert rig.transport.name == "shm"
+    rig.restart_plc(warm=True)  # a power cycle of the soft-PLC, RETAIN kept
+    rig.run(0.01)
+    assert rig.scan == 20 and rig.transport.time_ns == 20 * rig.transport.tick_ns
 """)
     result = pytester.runpytest_subprocess("--ttb-transport", "shm")
     result.assert_outcomes(passed=2)
