@@ -16,10 +16,15 @@ edges taut past the wrap this is the brief's
 and it stays right when one edge or both are slack (only stretch pulls).
 The integrals are closed-form (antiderivatives F1, F2 of f).
 
-Drift. eta_dot = k (dxi - dxi_s) / L_b * R omega, with dxi the difference
-of the pistons' travels past their own contact positions (brief 6: the raw
-difference would leave the belt uncentrable), dxi_s the structural
-misalignment, omega the roller speed [rad/s]. eta in mm.
+Drift. eta_dot = k (dxi - dxi_s) / L_b * R omega, with dxi_s the structural
+misalignment, omega the roller speed [rad/s], eta in mm, and dxi in the frame
+`belt.drift_frame` selects (the source is inconsistent, brief 3.5 and 6):
+"contact" (the default), the difference of the pistons' travels past their
+own contact positions (xi_e - xi_0e) - (xi_i - xi_0i); "raw", the raw
+difference xi_e - xi_i (which after a force-balanced tensioning sits 5.35 mm
+short of the zero-drift point). Both are the raw difference less a constant,
+so the kernel takes the raw difference less one zero point (P_DRIFT_ZERO_MM,
+structural misalignment plus the frame's offset): the same cost either way.
 
 Stress (brief 2): sigma_b + sigma_cf + sigma_t at the more stretched edge,
 sigma_t = E f(d) / (2 l) with l = E t L / K (both strands share the thrust).
@@ -35,7 +40,8 @@ from numba import njit
 from sil.plant.params import (A_CONTACT, P_ACT_EXT, P_ACT_INT, P_BELT_K, P_BELT_K_SIXTH, P_BELT_K_THIRD,
                               P_BELT_K_WRAP_QUARTER, P_BELT_RHO, P_BELT_SIGMA_B, P_BELT_WRAP,
                               P_DRIFT_GAIN, P_EDGE_STRESS,
-                              P_FRICTION_DRY, P_FRICTION_WET, P_GRIP_DELTA, P_MISALIGN_MM, P_SLIP_GAIN)
+                              P_FRICTION_DRY, P_FRICTION_WET, P_GRIP_DELTA, P_DRIFT_FRAME_MM, P_DRIFT_ZERO_MM,
+                              P_SLIP_GAIN)
 
 _SMALL_TILT_M = 1.0e-7  # below this edge-to-edge difference the integrals use their Taylor form
 
@@ -116,14 +122,16 @@ def belt_stress_mpa(p, pos_ext_m, pos_int_m, belt_speed_m_s):
 
 @njit(cache=True, inline="always")
 def misalignment_mm(p, pos_ext_m, pos_int_m):
-    """dxi [mm] of the drift law: difference of the travels past each contact position."""
-    return 1e3 * ((pos_ext_m - p[P_ACT_EXT + A_CONTACT]) - (pos_int_m - p[P_ACT_INT + A_CONTACT]))
+    """dxi [mm] of the drift law in its frame (belt.drift_frame): the raw piston difference
+    less the frame's offset (the contact positions' difference, or 0 for the raw frame)."""
+    return 1e3 * (pos_ext_m - pos_int_m) - p[P_DRIFT_FRAME_MM]
 
 
 @njit(cache=True, inline="always")
-def drift_rate_mm_s(p, dxi_mm, omega_rad_s):
-    """eta_dot [mm/s] of the drift law at misalignment dxi [mm] and roller speed omega [rad/s]."""
-    return p[P_DRIFT_GAIN] * (dxi_mm - p[P_MISALIGN_MM]) * omega_rad_s
+def drift_rate_mm_s(p, pos_ext_m, pos_int_m, omega_rad_s):
+    """eta_dot [mm/s] of the drift law at the piston positions [m] and roller speed omega [rad/s]:
+    dxi - dxi_s is the raw difference less the zero point, whichever the frame."""
+    return p[P_DRIFT_GAIN] * (1e3 * (pos_ext_m - pos_int_m) - p[P_DRIFT_ZERO_MM]) * omega_rad_s
 
 
 @njit(cache=True, inline="always")

@@ -20,7 +20,8 @@ from sil.plant.equilibrium import initial_state, tensioned_state
 from sil.plant.model import (INPUTS, U_DRIVE_ENABLE, U_LOCK_EXT, U_LOCK_INT, U_SPEED_REF_RPM, U_VALVE_EXT,
                              U_VALVE_INT, X_DRV_REFERENCE, X_OMEGA, Y_ETA_MEAS, Y_POS_EXT, Y_POS_INT,
                              Y_SPEED_RPM, Y_THRUST_EXT, Y_THRUST_INT)
-from sil.plant.params import P_DRIFT_GAIN, P_MISALIGN_MM, PlantParams, to_vector
+from sil.plant.params import (P_DRIFT_FRAME_MM, P_DRIFT_GAIN, P_DRIFT_ZERO_MM, PlantParams, drift_frame_offset_mm,
+                              to_vector)
 from sil.plant.sensors import seed_plant
 from sil.plant.simulate import run_scans
 
@@ -135,13 +136,14 @@ def format_velocity_table(rows: list[dict]) -> str:
 # ----------------------------------------------------------------------------- drift
 def drift_per_turn_mm(misalignment_mm: float, roller_speed_rpm: float = 0.0,
                       params: PlantParams | None = None) -> float:
-    """Belt walk per roller turn [mm] at a misalignment dxi [mm] (brief 3.5).
+    """Belt walk per roller turn [mm] at a misalignment dxi [mm] in the plant's drift frame (brief 3.5).
 
     The law is proportional to speed, so per turn it does not depend on it;
     `roller_speed_rpm` only fixes the sign of a turn (reverse gear: negative).
     """
     p = to_vector(params or PlantParams())
-    per_turn = p[P_DRIFT_GAIN] * (misalignment_mm - p[P_MISALIGN_MM]) * 2.0 * math.pi
+    # dxi in the frame, so dxi - dxi_s is dxi + frame offset - zero point (belt.py)
+    per_turn = p[P_DRIFT_GAIN] * (misalignment_mm + p[P_DRIFT_FRAME_MM] - p[P_DRIFT_ZERO_MM]) * 2.0 * math.pi
     return -per_turn if roller_speed_rpm < 0.0 else per_turn
 
 
@@ -152,7 +154,7 @@ def drift_rate_mm_s(misalignment_mm: float, roller_speed_rpm: float, params: Pla
 
 @dataclass(frozen=True)
 class DriftPoint:
-    misalignment_mm: float  # imposed (the plant's misalignment_mm output)
+    misalignment_mm: float  # imposed, in the plant's drift frame (its misalignment_mm output)
     drift_mm_per_turn: float  # fitted from the micrometer signal
 
 
@@ -171,9 +173,12 @@ def drift_experiment(params: PlantParams, misalignments_mm: tuple[float, ...], s
     turns_per_revolution = params.belt.length_m / (2.0 * math.pi * params.belt.roller_radius_m)
     duration_s = belt_revolutions * turns_per_revolution * 60.0 / speed_rpm
     n = int(round(duration_s / SCAN_S))
+    belt = params.belt
+    # dxi is imposed in the plant's drift frame: the tilt past the contact positions that gives it
+    frame_tilt_mm = drift_frame_offset_mm(belt) - (belt.contact_ext_mm - belt.contact_int_mm)
     for dxi in misalignments_mm:
-        pos_e = params.belt.contact_ext_mm + TENSIONED_TRAVEL_MM + 0.5 * dxi
-        pos_i = params.belt.contact_int_mm + TENSIONED_TRAVEL_MM - 0.5 * dxi
+        pos_e = belt.contact_ext_mm + TENSIONED_TRAVEL_MM + 0.5 * (dxi + frame_tilt_mm)
+        pos_i = belt.contact_int_mm + TENSIONED_TRAVEL_MM - 0.5 * (dxi + frame_tilt_mm)
         x, _ = tensioned_state(params, pos_e, pos_i, p)
         x[X_OMEGA] = x[X_DRV_REFERENCE] = speed_rpm * 2.0 * math.pi / 60.0  # already at speed
         u = np.zeros(len(INPUTS))

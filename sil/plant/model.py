@@ -453,7 +453,7 @@ def _slow_update(x, u, p, dt_s):
     wet = u[U_CONTACT_WET] >= 0.5
     grip = lateral_grip_n(p, f_e + f_i, u[U_CONTACT_WET])
     slip = lateral_slip_mm_s(p, f_eta, grip)
-    eta = x[X_ETA] + (drift_rate_mm_s(p, misalignment_mm(p, pos_e, pos_i), omega_mid) + slip) * dt_s
+    eta = x[X_ETA] + (drift_rate_mm_s(p, pos_e, pos_i, omega_mid) + slip) * dt_s
     centre = p[P_ETA_CENTRE_MM]
     limit = p[P_ETA_RUNOFF_MM]
     x[X_ETA] = min(max(eta, centre - limit), centre + limit)

@@ -112,6 +112,7 @@ class BeltParams:
     roller_radius_m: float = 0.5  # brief: D = 1 m
     drift_gain: float = 1.56  # fitted in the source: k of the drift law
     structural_misalignment_mm: float = 1.45  # fitted in the source: dxi at zero drift
+    drift_frame: str = "contact"  # assumed: dxi measured past each contact position ("contact") or raw ("raw"), brief 6
     centre_mm: float = 13.0  # brief: the centred belt as the micrometer reads it
     run_off_mm: float = 25.0  # assumed: beyond +-25 mm from centre the belt edge leaves the roller face (clamped)
     friction_dry: float = 0.35  # assumed: f_s; makes the source's "3 Fz dry" thrust rule hold for both grip limits
@@ -210,6 +211,17 @@ def robust_params() -> PlantParams:
     )
 
 
+DRIFT_FRAMES = ("contact", "raw")  # belt.drift_frame: what dxi of the drift law is measured from (belt.py)
+CHOICES: dict[str, tuple[str, ...]] = {"belt.drift_frame": DRIFT_FRAMES}  # the text-valued fields and their values
+
+
+def _check_choice(name: str, value: Any, source: str = "plant parameter") -> str:
+    allowed = CHOICES[name]
+    if value not in allowed:
+        raise ConfigurationError(f"{source}: {name} must be one of {', '.join(map(repr, allowed))}, not {value!r}")
+    return value
+
+
 # --------------------------------------------------------------------------- the valve characteristic
 def progressive_characteristic(knee_pct: float, step_pct: float = 0.25) -> tuple[np.ndarray, np.ndarray]:
     """The datasheet-shaped flow-vs-command curve of a zero-lap spool.
@@ -278,7 +290,7 @@ P_MECH_OMEGA_MAX = 19  # rad/s: bound of the oil-and-belt mode of a piston
 P_BELT_K = 20  # N/m
 P_BELT_WRAP = 21  # m
 P_DRIFT_GAIN = 22  # k R / L_b: eta_dot [mm/s] = this * dxi_eff [mm] * omega [rad/s]
-P_MISALIGN_MM = 23
+P_DRIFT_ZERO_MM = 23  # mm: raw xi_e - xi_i at zero drift, the structural misalignment plus the frame's offset
 P_BELT_LENGTH = 24  # m
 P_ROLLER_R = 25  # m
 P_ETA_CENTRE_MM = 26
@@ -321,7 +333,8 @@ P_MIC_INV_RES = 62  # 1/mm, 1 / P_MIC_RES_MM (0 without rounding)
 P_BELT_K_THIRD = 63  # N/m, K / 3: the taut belt's direct stiffness on one cylinder (belt.belt_forces)
 P_BELT_K_SIXTH = 64  # N/m, K / 6: its cross stiffness
 P_BELT_K_WRAP_QUARTER = 65  # N, K w / 4: what the wrap travel takes off each taut reaction
-P_ACT_EXT = 66  # start of the external actuator's block
+P_DRIFT_FRAME_MM = 66  # mm: the drift frame's offset, dxi = (xi_e - xi_i) - this (contact: xi_0e - xi_0i; raw: 0)
+P_ACT_EXT = 67  # start of the external actuator's block
 # actuator block (offsets from P_ACT_EXT / P_ACT_INT)
 A_AREA_UP = 0  # m^2
 A_AREA_DW = 1  # m^2
@@ -405,7 +418,8 @@ def to_vector(params: PlantParams) -> np.ndarray:
         P_BELT_K_WRAP_QUARTER: b.stiffness_n_per_m * b.wrap_travel_mm * 1e-3 / 4.0,
         P_BELT_WRAP: b.wrap_travel_mm * 1e-3,
         P_DRIFT_GAIN: b.drift_gain * b.roller_radius_m / b.length_m,
-        P_MISALIGN_MM: b.structural_misalignment_mm,
+        P_DRIFT_ZERO_MM: b.structural_misalignment_mm + drift_frame_offset_mm(b),
+        P_DRIFT_FRAME_MM: drift_frame_offset_mm(b),
         P_BELT_LENGTH: b.length_m,
         P_ROLLER_R: b.roller_radius_m,
         P_ETA_CENTRE_MM: b.centre_mm,
@@ -481,6 +495,15 @@ def to_vector(params: PlantParams) -> np.ndarray:
         vec[start:start + table.size] = table
         start += table.size
     return vec
+
+
+def drift_frame_offset_mm(belt: BeltParams) -> float:
+    """What the drift law's frame takes off the raw piston difference xi_e - xi_i [mm]:
+    the contact positions' difference in the contact frame, nothing in the raw one. Folded
+    into one zero point with the structural misalignment, so the kernel's drift costs the same
+    in both frames."""
+    _check_choice("belt.drift_frame", belt.drift_frame)
+    return belt.contact_ext_mm - belt.contact_int_mm if belt.drift_frame == "contact" else 0.0
 
 
 def _inverse_or_zero(resolution: float) -> float:
@@ -627,6 +650,8 @@ def _overlay(obj: Any, document: dict[str, Any], source: str, prefix: str) -> An
 
 
 def _coerce(current: Any, value: Any, source: str, name: str) -> Any:
+    if isinstance(current, str):
+        return _check_choice(name, value, source)
     if isinstance(current, tuple):
         numbers = isinstance(value, (list, tuple)) and all(
             isinstance(v, (int, float)) and not isinstance(v, bool) for v in value)
