@@ -8,8 +8,9 @@ command at hydraulic null and the flow scale against the shared
 characteristic); 0.1, 0.3 and 2 V are predictions. The fit runs the full
 plant open loop (sil.plant.calibration.free_piston_run), so friction,
 leakage and chamber compliance are all in it. It prints the fitted values
-(paste them into sil/plant/params.py, `_default_valve_ext/int`) and the
-resulting table.
+(paste them into sil/plant/params.py, `_default_valve_ext/int`), the
+resulting table, and the fit's standard errors (`fit_standard_errors`: the
+ranges of the bench-uncertainty set, docs/uncertainty.md).
 """
 from __future__ import annotations
 
@@ -100,6 +101,37 @@ def fit_valves(params: PlantParams) -> PlantParams:
     return params
 
 
+OFFSET_STEP_PCT = 0.01  # central differences of the Jacobian
+GAIN_STEP = 0.001
+
+
+def fit_standard_errors(params: PlantParams, which: str) -> tuple[float, float]:
+    """Standard errors (offset [%], gain) of one valve's fitted values in `params`.
+
+    The fit meets its two rows exactly, so their own residuals say nothing; the scatter
+    is judged on every row of the table with motion (0.3, 0.5, 1 and 2 V): the residual
+    variance s^2 = RSS / (n - 2) in mm/s, and the covariance s^2 (J^T J)^-1 of a
+    least-squares fit, J the velocities' derivatives by offset and gain at the fitted values
+    (central differences through the full plant)."""
+    column = 1 if which == "ext" else 2
+    rows = [(row[0] * VOLT_TO_PCT, row[column]) for row in BENCH_VELOCITIES if row[column] > 0.0]
+    valve = getattr(params, f"valve_{which}")
+
+    def velocities(offset: float, gain: float) -> np.ndarray:
+        return np.array([_velocity(params, which, offset, gain, command) for command, _ in rows])
+
+    bench = np.array([velocity for _, velocity in rows])
+    residuals = velocities(valve.offset_pct, valve.gain) - bench
+    jacobian = np.column_stack([
+        (velocities(valve.offset_pct + OFFSET_STEP_PCT, valve.gain)
+         - velocities(valve.offset_pct - OFFSET_STEP_PCT, valve.gain)) / (2.0 * OFFSET_STEP_PCT),
+        (velocities(valve.offset_pct, valve.gain + GAIN_STEP)
+         - velocities(valve.offset_pct, valve.gain - GAIN_STEP)) / (2.0 * GAIN_STEP)])
+    variance = float(residuals @ residuals) / (len(rows) - 2)
+    sigma_offset, sigma_gain = np.sqrt(np.diag(variance * np.linalg.inv(jacobian.T @ jacobian)))
+    return float(sigma_offset), float(sigma_gain)
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m tools.calibration.fit_valves",
                                      description=__doc__.split("\n\n")[0])
@@ -118,6 +150,11 @@ def main(argv: list[str] | None = None) -> int:
     for which in ("ext", "int"):
         v = getattr(fitted, f"valve_{which}")
         print(f"  valve_{which}: offset_pct = {v.offset_pct:.4f}   gain = {v.gain:.4f}")
+    print()
+    print("Standard errors (least squares over the rows with motion, docs/uncertainty.md):")
+    for which in ("ext", "int"):
+        sigma_offset, sigma_gain = fit_standard_errors(fitted, which)
+        print(f"  valve_{which}: offset_pct +- {sigma_offset:.3f}   gain +- {sigma_gain:.4f}   (1 sigma)")
     print()
     rows = valve_velocity_table(fitted)
     print(format_velocity_table(rows))
