@@ -9,7 +9,7 @@ signature (`run(plc)`).
 overrides over its own (a scenario's own overrides win where both name the
 same field: they are what the experiment is about, such as the belt taken
 off for a free-travel ramp) and takes its seed; scenarios that load a tyre
-read `tyre_load_n`. Variations nest: the inner one applies inside its block,
+read `tyre_load_n` and `tyre_slip_deg`. Variations nest: the inner one applies inside its block,
 the outer one again after it. The active variation is a context variable, so
 threads and asyncio tasks each see their own.
 """
@@ -28,6 +28,7 @@ class Variation:
     plant: Mapping[str, Any] = field(default_factory=dict)  # nested PlantParams overrides (TOML shape)
     seed: int | None = None  # noise seed of the rig (None: the scenario's own)
     tyre_load_n: float | None = None  # vertical tyre load on the running belt [N] (None: the scenario's own)
+    tyre_slip_deg: float | None = None  # the tyre's slip (drift) angle [deg] (None: the scenario's own)
 
 
 NO_VARIATION = Variation()

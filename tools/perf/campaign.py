@@ -72,7 +72,8 @@ def tension_spin_centre(plc: PlcLibrary) -> ScenarioResult:
     duration = tension(rig, TENSIONING_TIMEOUT_S)
     done_at = rig.time_s
     rig.run(HOLD_S)
-    for name, value in (("tyre_fz_n", tyre_load_n), ("tyre_slip_angle_deg", TYRE_SLIP_DEG),
+    slip_deg = TYRE_SLIP_DEG if variation.tyre_slip_deg is None else variation.tyre_slip_deg
+    for name, value in (("tyre_fz_n", tyre_load_n), ("tyre_slip_angle_deg", slip_deg),
                         ("tyre_mu_x", TYRE_MU_X), ("tyre_mu_y", TYRE_MU_Y)):
         rig.set_plant_input(name, value)
     rig.set_input("HmiTyreLoad_kN", max(tyre_load_n, 0.0) / N_PER_KN)
