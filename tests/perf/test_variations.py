@@ -1,13 +1,17 @@
 """Variations reach the plant the scenarios build; grids and Monte-Carlo sets are what they say."""
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
 from sil.errors import ConfigurationError
 from sil.plant import PlantParams
+from sil.plant.params import params_from_dict, to_vector
 from sil.scenarios.bench import bench_plant_params, bench_rig
 from sil.scenarios.variation import Variation, current_variation, varied
-from tools.perf.variations import AXES, grid, monte_carlo, variation_of
+from tools.perf.variations import (AXES, BENCH_UNCERTAINTY, SETS, VALVE_GAIN_EXT_2SIGMA, VALVE_GAIN_INT_2SIGMA,
+                                   VALVE_OFFSET_EXT_2SIGMA_PCT, VALVE_OFFSET_INT_2SIGMA_PCT, draw_set, grid,
+                                   monte_carlo, variation_of)
 
 
 def test_variation_reaches_bench_params_and_nests():
@@ -73,3 +77,100 @@ def test_unknown_axis_is_refused():
         grid({"belt.no_such_field": [1.0]})
     with pytest.raises(ConfigurationError, match="range"):
         monte_carlo(["belt.stiffness_n_per_m"], 5, seed=1)
+
+
+# -- the bench-uncertainty set ----------------------------------------------------------------------
+SET_RUNS = 200
+FULL_RANGES = {  # the task's ranges: a set may never be narrower than these
+    "misalignment_mm": (1.0, 1.9), "supply_pressure_bar": (115.0, 160.0), "friction_ext_n": (350.0, 800.0),
+    "friction_int_n": (900.0, 1600.0), "static_per_dynamic": (1.0, 1.6), "air_content": (0.001, 0.01),
+    "belt_stiffness_factor": (0.5, 1.2), "roller_mass_factor": (0.7, 1.3), "drift_frame": (0.0, 1.0),
+    "tyre_load_n": (0.0, 10000.0), "tyre_slip_deg": (-2.0, 2.0), "noise_factor": (0.5, 2.0),
+}
+
+
+@pytest.fixture(scope="module")
+def drawn() -> list[dict[str, float]]:
+    return draw_set("bench-uncertainty", SET_RUNS, seed=1)
+
+
+def test_set_has_the_full_ranges_and_valve_ranges_centred_on_the_fit():
+    bounds = BENCH_UNCERTAINTY.bounds
+    for name, (low, high) in FULL_RANGES.items():
+        assert bounds[name] == (pytest.approx(low), pytest.approx(high)), name
+    bench = PlantParams()
+    for name, centre, half in (("valve_offset_ext_pct", bench.valve_ext.offset_pct, VALVE_OFFSET_EXT_2SIGMA_PCT),
+                               ("valve_offset_int_pct", bench.valve_int.offset_pct, VALVE_OFFSET_INT_2SIGMA_PCT),
+                               ("valve_gain_ext", bench.valve_ext.gain, VALVE_GAIN_EXT_2SIGMA),
+                               ("valve_gain_int", bench.valve_int.gain, VALVE_GAIN_INT_2SIGMA)):
+        assert bounds[name] == (pytest.approx(centre - half), pytest.approx(centre + half)), name
+    assert SETS["bench-uncertainty"] is BENCH_UNCERTAINTY and len(bounds) == len(FULL_RANGES) + 4
+
+
+def test_valve_half_widths_are_two_standard_errors_of_the_fit():
+    from tools.calibration.fit_valves import fit_standard_errors
+
+    params = PlantParams()
+    (offset_ext, gain_ext), (offset_int, gain_int) = (fit_standard_errors(params, w) for w in ("ext", "int"))
+    assert VALVE_OFFSET_EXT_2SIGMA_PCT == pytest.approx(2.0 * offset_ext, rel=0.02)
+    assert VALVE_GAIN_EXT_2SIGMA == pytest.approx(2.0 * gain_ext, rel=0.02)
+    assert VALVE_OFFSET_INT_2SIGMA_PCT == pytest.approx(2.0 * offset_int, rel=0.02)
+    assert VALVE_GAIN_INT_2SIGMA == pytest.approx(2.0 * gain_int, rel=0.02)
+
+
+def test_draw_covers_every_axis_over_its_full_range(drawn):
+    assert len(drawn) == SET_RUNS
+    for name, (low, high) in BENCH_UNCERTAINTY.bounds.items():
+        values = np.array([s[name] for s in drawn])
+        if name == "drift_frame":
+            continue
+        width = high - low
+        assert low <= values.min() < low + width / SET_RUNS, name  # reaches into the lowest stratum ...
+        assert high - width / SET_RUNS < values.max() <= high, name  # ... and the highest
+        strata = np.floor((values - low) / width * SET_RUNS).astype(int)
+        assert sorted(strata) == list(range(SET_RUNS)), f"{name}: one sample per stratum"
+
+
+def test_drift_frame_is_half_each_way(drawn):
+    frames = [s["drift_frame"] for s in drawn]
+    assert set(frames) == {0.0, 1.0}
+    assert frames.count(0.0) == SET_RUNS // 2, "a Latin hypercube splits its unit coordinate evenly at 0.5"
+    levels = {variation_of(s).plant["belt"]["drift_frame"] for s in drawn}
+    assert levels == {"contact", "raw"}
+
+
+def test_draw_is_seeded(drawn):
+    assert drawn == draw_set("bench-uncertainty", SET_RUNS, seed=1)
+    assert drawn != draw_set(BENCH_UNCERTAINTY, SET_RUNS, seed=2)
+    with pytest.raises(ConfigurationError, match="unknown set"):
+        draw_set("no-such-set", 3, seed=1)
+
+
+def test_every_drawn_variation_is_a_valid_bench(drawn):
+    for sample in drawn[:40]:
+        variation = variation_of(sample, seed=1)
+        params = params_from_dict(variation.plant, PlantParams())
+        to_vector(params)
+        assert params.cylinder_ext.static_friction_n == pytest.approx(
+            sample["static_per_dynamic"] * sample["friction_ext_n"])
+        assert variation.tyre_load_n == sample["tyre_load_n"] and variation.tyre_slip_deg == sample["tyre_slip_deg"]
+
+
+def test_relative_axes_scale_the_bench():
+    bench = PlantParams()
+    variation = variation_of({"noise_factor": 2.0, "roller_mass_factor": 0.7, "belt_stiffness_factor": 0.5,
+                              "static_per_dynamic": 1.5, "friction_int_n": 1000.0, "drift_frame": 1.0})
+    params = params_from_dict(variation.plant, bench)
+    assert params.sensors.pressure_noise_bar == pytest.approx(2.0 * bench.sensors.pressure_noise_bar)
+    assert params.sensors.speed_noise_rpm == pytest.approx(2.0 * bench.sensors.speed_noise_rpm)
+    assert params.sensors.position_noise_mm == pytest.approx(2.0 * bench.sensors.position_noise_mm)
+    assert params.sensors.micrometer_noise_mm == pytest.approx(2.0 * bench.sensors.micrometer_noise_mm)
+    assert params.cylinder_ext.moving_mass_kg == params.cylinder_int.moving_mass_kg == pytest.approx(
+        0.7 * bench.cylinder_ext.moving_mass_kg)
+    assert params.belt.stiffness_n_per_m == pytest.approx(0.5 * bench.belt.stiffness_n_per_m)
+    assert params.belt.drift_frame == "raw"
+    # the ratio applies to the varied friction and to the bench's own on the other piston
+    assert params.cylinder_int.static_friction_n == pytest.approx(1500.0)
+    assert params.cylinder_ext.static_friction_n == pytest.approx(1.5 * bench.cylinder_ext.dynamic_friction_n)
+    with pytest.raises(ConfigurationError, match="drift_frame"):
+        variation_of({"drift_frame": 2.0})
