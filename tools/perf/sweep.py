@@ -1,6 +1,7 @@
 """`ttb sweep`: one scenario over a parameter grid or a seeded Monte-Carlo set.
 
     ttb sweep                                   # tension-spin-centre, 100 Monte-Carlo runs, all cores
+    ttb sweep tension-spin-centre --set bench-uncertainty --runs 200 --seed 1
     ttb sweep tensioning --grid supply_pressure_bar=120,140,160 --grid air_content=0.002,0.008
     ttb sweep --runs 1000 --vary friction_int_n=800:2000 --engine dask --scheduler tcp://host:8786
 
@@ -9,9 +10,12 @@ in a worker process with its own copy of the PLC library; a progress bar
 counts the runs. Results land in the output folder:
 
     runs.csv       one row per run: the varied values, the noise seed, pass/fail,
-                   each requirement check's value and verdict, the run's wall time
-    summary.json   how many passed, the worst case (the run whose tightest check
-                   has the least margin, with its values), per check the spread
+                   refused, the fault word (OR over the run), each requirement
+                   check's value and verdict, the run's wall time
+    summary.json   how many passed, were refused and failed, the worst case (the
+                   run whose tightest check has the least margin, with its values),
+                   per check the spread and its worst value, the runs that tripped
+                   each fault bit, every refused and every failing run
     summary.md     the same for people
     spread.png     every check's values across the runs against its limit
     margins.png    each varied value against the run's least margin
@@ -19,7 +23,10 @@ counts the runs. Results land in the output folder:
 Engines: `local` (the default: a process pool on this machine's cores) or
 `dask` (dask.distributed: `--scheduler ADDRESS` joins a running cluster,
 whose workers need this project installed; without it a LocalCluster on
-loopback is started). The exit code is 0 when every run passed, 1 otherwise.
+loopback is started). A run is refused when its scenario reports
+metrics["refused"] (the application's documented refusal to spin up a belt
+it cannot centre) and all its checks hold: counted apart, neither passed nor
+failed. The exit code is 0 when no run failed, 1 otherwise.
 A margin is the distance of a check's value to its limit on the passing
 side, relative to the limit (absolute where the limit is 0): negative fails.
 """
@@ -40,11 +47,14 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Iterable, Iterator, TextIO
 
+import numpy as np
+
 from sil.errors import ConfigurationError
 from sil.scenarios.variation import varied
 from tools.perf.campaign import NAME as CAMPAIGN_SCENARIO
 from tools.perf.campaign import resolve_scenario
-from tools.perf.variations import AXES, DEFAULT_MONTE_CARLO_AXES, grid, monte_carlo, variation_of
+from tools.perf.variations import AXES, DEFAULT_MONTE_CARLO_AXES, SETS, axis_set, draw_set, grid, monte_carlo, \
+    variation_of
 
 DEFAULT_RUNS = 100
 DEFAULT_SEED = 1
@@ -74,6 +84,15 @@ class RunRecord:
     simulated_s: float
     worker: str
     error: str = ""
+    refused: bool = False  # the scenario refused (metrics["refused"]) with every check holding
+    fault_word: int = 0  # FaultWord ORed over the whole run: every fault bit that was ever set
+
+    @property
+    def outcome(self) -> str:
+        """passed, refused or failed (a refusal is not a pass)."""
+        if self.refused:
+            return "refused"
+        return "passed" if self.passed else "failed"
 
     @property
     def margin(self) -> float:
@@ -109,12 +128,23 @@ def run_task(task: RunTask) -> RunRecord:
             result = resolve_scenario(task.scenario).run(plc)
         checks = [{**c.as_dict(), "margin": check_margin(c.value, c.limit, c.comparison)} for c in result.checks]
         simulated = float(len(result.trace)) * plc.tick_ns * 1e-9
+        refused = bool(result.metrics.get("refused")) and all(c["passed"] for c in checks)
         return RunRecord(task.index, task.sample, task.seed, result.passed, checks, time.perf_counter() - started,
-                         simulated, worker)
+                         simulated, worker, refused=refused, fault_word=fault_word_of(result.trace))
     except Exception as exc:  # noqa: BLE001 - the campaign records it and goes on
         detail = "".join(traceback.format_exception_only(type(exc), exc)).strip()
         return RunRecord(task.index, task.sample, task.seed, False, [], time.perf_counter() - started, 0.0, worker,
                          error=detail)
+
+
+def fault_word_of(trace) -> int:
+    """Every fault bit the run ever set: FaultWord ORed over the trace (0 without the column). Read
+    here, not from the scenario's metrics, whose max of the word would merge bits."""
+    try:
+        column = np.asarray(trace["FaultWord"])
+    except KeyError:
+        return 0
+    return int(np.bitwise_or.reduce(column.astype(np.int64))) if column.size else 0
 
 
 def check_margin(value: float, limit: float, comparison: str) -> float:
@@ -178,7 +208,7 @@ class Progress:
 
     def update(self, record: RunRecord) -> None:
         self.done += 1
-        self.failed += 0 if record.passed else 1
+        self.failed += 1 if record.outcome == "failed" else 0
         tenth = self.done * 10 // max(self.total, 1)
         if self.tty or tenth != self._last_tenth or self.done == self.total:
             self._last_tenth = tenth
@@ -207,6 +237,7 @@ class SweepPlan:
     samples: list[dict[str, float]] = field(default_factory=list)
     seeds: list[int | None] = field(default_factory=list)
     method: str = "monte-carlo"  # or "grid"
+    set_name: str | None = None  # the named set the samples were drawn from
     engine: str = "local"
     workers: int = 0  # 0: every core
     scheduler: str | None = None
@@ -235,34 +266,69 @@ def run_sweep(plan: SweepPlan, progress: Progress | None = None) -> tuple[list[R
 
 
 def summarise(plan: SweepPlan, records: list[RunRecord], wall_s: float) -> dict:
-    passed = [r for r in records if r.passed]
+    by_outcome = {outcome: [r for r in records if r.outcome == outcome] for outcome in ("passed", "refused", "failed")}
     worst = min(records, key=_severity) if records else None
-    checks: dict[str, dict] = {}
-    for record in records:
-        for c in record.checks:
-            entry = checks.setdefault(c["name"], {"limit": c["limit"], "comparison": c["comparison"], "passed": 0,
-                                                   "failed": 0, "min": math.inf, "max": -math.inf,
-                                                   "least_margin": math.inf, "least_margin_run": None})
-            entry["passed" if c["passed"] else "failed"] += 1
-            if c["value"] is not None:
-                entry["min"], entry["max"] = min(entry["min"], c["value"]), max(entry["max"], c["value"])
-            if c["margin"] < entry["least_margin"]:
-                entry["least_margin"], entry["least_margin_run"] = c["margin"], record.index
     return {
         "scenario": plan.scenario,
         "method": plan.method,
+        "set": plan.set_name,
         "engine": plan.engine,
         "workers": plan.workers or os.cpu_count(),
         "runs": len(records),
-        "passed": len(passed),
-        "failed": len(records) - len(passed),
+        "passed": len(by_outcome["passed"]),
+        "refused": len(by_outcome["refused"]),
+        "failed": len(by_outcome["failed"]),
         "errors": sum(1 for r in records if r.error),
         "wall_s": wall_s,
         "simulated_s": sum(r.simulated_s for r in records),
         "axes": sorted({name for r in records for name in r.sample}),
         "worst_case": _worst(worst),
-        "checks": _finite(checks),
+        "checks": _finite(_check_spread(records)),
+        "trips_by_fault_bit": trips_by_fault_bit(records),
+        "fault_bit_names": _fault_bit_names(records),
+        "refused_runs": [{"run": r.index, "values": r.sample, "seed": r.seed} for r in by_outcome["refused"]],
+        "failing_runs": [_finite(_failing(r)) for r in by_outcome["failed"]],
     }
+
+
+def _check_spread(records: list[RunRecord]) -> dict[str, dict]:
+    """Per check: its limit, how often it held, min and max, and its worst value (the one of least margin)."""
+    checks: dict[str, dict] = {}
+    for record in records:
+        for c in record.checks:
+            entry = checks.setdefault(c["name"], {"limit": c["limit"], "comparison": c["comparison"], "passed": 0,
+                                                   "failed": 0, "min": math.inf, "max": -math.inf,
+                                                   "worst": None, "least_margin": math.inf, "least_margin_run": None})
+            entry["passed" if c["passed"] else "failed"] += 1
+            if c["value"] is not None:
+                entry["min"], entry["max"] = min(entry["min"], c["value"]), max(entry["max"], c["value"])
+            if c["margin"] < entry["least_margin"] or entry["least_margin_run"] is None:
+                entry["least_margin"], entry["least_margin_run"] = c["margin"], record.index
+                entry["worst"] = c["value"]
+    return checks
+
+
+def trips_by_fault_bit(records: list[RunRecord]) -> dict[str, int]:
+    """{bit: runs that set it}, bits in ascending order (keys are text: JSON's)."""
+    counts: dict[int, int] = {}
+    for record in records:
+        for bit in range(64):
+            if record.fault_word >> bit & 1:
+                counts[bit] = counts.get(bit, 0) + 1
+    return {str(bit): counts[bit] for bit in sorted(counts)}
+
+
+def _fault_bit_names(records: list[RunRecord]) -> dict[str, str]:
+    from sil.scenarios.bench import FAULT_BITS
+
+    names = {bit: name for name, bit in FAULT_BITS.items()}
+    return {bit: names.get(int(bit), "?") for bit in trips_by_fault_bit(records)}
+
+
+def _failing(record: RunRecord) -> dict:
+    return {"run": record.index, "values": record.sample, "seed": record.seed,
+            "failed_checks": [c["name"] for c in record.checks if not c["passed"]], "error": record.error,
+            "fault_word": record.fault_word}
 
 
 def _severity(record: RunRecord) -> tuple[float, int]:
@@ -308,13 +374,13 @@ def _write_table(path: Path, records: list[RunRecord], axes: list[str]) -> None:
     names = list(dict.fromkeys(c["name"] for r in records for c in r.checks))
     with path.open("w", newline="") as handle:
         writer = csv.writer(handle)
-        writer.writerow(["run", *axes, "seed", "passed", "least_margin", *names,
+        writer.writerow(["run", *axes, "seed", "passed", "refused", "fault_word", "least_margin", *names,
                          *(f"{n}.passed" for n in names), "wall_s", "worker", "error"])
         for r in records:
             by_name = {c["name"]: c for c in r.checks}
             writer.writerow([r.index, *(r.sample.get(a, "") for a in axes), "" if r.seed is None else r.seed,
-                             int(r.passed), _cell(r.margin), *(_cell(by_name[n]["value"]) if n in by_name else ""
-                                                              for n in names),
+                             int(r.outcome == "passed"), int(r.refused), r.fault_word, _cell(r.margin),
+                             *(_cell(by_name[n]["value"]) if n in by_name else "" for n in names),
                              *(int(by_name[n]["passed"]) if n in by_name else "" for n in names),
                              f"{r.wall_s:.3f}", r.worker, r.error])
 
@@ -326,9 +392,11 @@ def _cell(value) -> str:
 
 
 def summary_markdown(summary: dict) -> str:
+    drawn = f"{summary['method']} of {summary['set']}" if summary.get("set") else summary["method"]
     lines = [f"# Sweep of {summary['scenario']}", "",
-             f"{summary['runs']} runs ({summary['method']}, {summary['engine']} engine, {summary['workers']} workers): "
-             f"**{summary['passed']} passed, {summary['failed']} failed** ({summary['errors']} did not run); "
+             f"{summary['runs']} runs ({drawn}, {summary['engine']} engine, {summary['workers']} workers): "
+             f"**{summary['passed']} passed, {summary['refused']} refused, {summary['failed']} failed** "
+             f"({summary['errors']} did not run); "
              f"{summary['simulated_s']:.0f} s simulated in {summary['wall_s']:.1f} s wall.", ""]
     worst = summary["worst_case"]
     if worst:
@@ -338,12 +406,34 @@ def summary_markdown(summary: dict) -> str:
                   + (f"did not run: {worst['error']}" if worst["error"] else
                      f"{worst['check']} = {_md(worst['value'])} against {worst['limit']} "
                      f"(margin {_md(worst['margin'])})"), ""]
-    lines += ["## Checks", "", "| check | limit | passed | failed | min | max | least margin (run) |",
-              "|---|---|---|---|---|---|---|"]
+    lines += ["## Checks", "", "| check | limit | passed | failed | min | max | worst | least margin (run) |",
+              "|---|---|---|---|---|---|---|---|"]
     for name, c in summary["checks"].items():
         lines.append(f"| {name} | {c['comparison']} {c['limit']:g} | {c['passed']} | {c['failed']} | {_md(c['min'])} | "
-                     f"{_md(c['max'])} | {_md(c['least_margin'])} ({c['least_margin_run']}) |")
+                     f"{_md(c['max'])} | {_md(c['worst'])} | {_md(c['least_margin'])} ({c['least_margin_run']}) |")
+    lines += _trips_markdown(summary) + _runs_markdown("Refused runs", summary["refused_runs"]) \
+        + _runs_markdown("Failing runs", summary["failing_runs"])
     return "\n".join(lines) + "\n"
+
+
+def _trips_markdown(summary: dict) -> list[str]:
+    trips = summary["trips_by_fault_bit"]
+    if not trips:
+        return ["", "No fault bit was set in any run."]
+    names = summary.get("fault_bit_names", {})
+    return ["", "## Fault trips", "", "| bit | fault | runs |", "|---|---|---|",
+            *(f"| {bit} | {names.get(bit, '?')} | {count} |" for bit, count in trips.items())]
+
+
+def _runs_markdown(title: str, runs: list[dict]) -> list[str]:
+    if not runs:
+        return []
+    lines = ["", f"## {title}", "", "| run | seed | failed checks | error | values |", "|---|---|---|---|---|"]
+    for r in runs:
+        values = ", ".join(f"{k} = {v:.4g}" for k, v in r["values"].items())
+        lines.append(f"| {r['run']} | {r['seed']} | {', '.join(r.get('failed_checks', []))} | {r.get('error', '')} | "
+                     f"{values} |")
+    return lines
 
 
 def _md(value) -> str:
@@ -425,6 +515,9 @@ def add_sweep_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--vary", action="append", default=[], metavar="AXIS[=LOW:HIGH]",
                         help="a Monte-Carlo axis, with its range or the default one (repeat; default: "
                              f"{', '.join(DEFAULT_MONTE_CARLO_AXES)})")
+    parser.add_argument("--set", dest="axis_set", metavar="NAME",
+                        help=f"draw the Monte-Carlo set from a named uncertainty set ({', '.join(SETS)}); "
+                             "--vary adds axes or replaces ranges")
     parser.add_argument("--runs", type=int, default=DEFAULT_RUNS, help=f"Monte-Carlo runs (default {DEFAULT_RUNS})")
     parser.add_argument("--seed", type=int, default=DEFAULT_SEED,
                         help="seed of the Monte-Carlo set; run i's noise seed is seed + i (default 1)")
@@ -436,6 +529,7 @@ def add_sweep_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--out", metavar="DIR", help="output folder (default: sweep-SCENARIO)")
     parser.add_argument("--no-plots", action="store_true", help="write the tables only")
     parser.add_argument("--list-axes", action="store_true", help="list the named axes and their ranges")
+    parser.add_argument("--list-sets", action="store_true", help="list the named sets with their axes and ranges")
 
 
 def plan_from_arguments(args: argparse.Namespace) -> SweepPlan:
@@ -444,15 +538,23 @@ def plan_from_arguments(args: argparse.Namespace) -> SweepPlan:
     plan = SweepPlan(scenario=args.scenario, backend=args.backend, engine=args.engine, workers=args.workers,
                      scheduler=args.scheduler)
     if args.grid:
-        if args.vary:
-            raise ConfigurationError("give either --grid axes or --vary axes, not both")
+        if args.vary or args.axis_set:
+            raise ConfigurationError("give either --grid axes or --vary axes (or a --set), not both")
         plan.method = "grid"
         plan.samples = grid(dict(_grid_axis(text) for text in args.grid))
         plan.seeds = [None] * len(plan.samples)
     else:
         ranges = dict(_vary_axis(text) for text in args.vary)
-        names = list(ranges) or list(DEFAULT_MONTE_CARLO_AXES)
-        plan.samples = monte_carlo(names, args.runs, args.seed, {k: v for k, v in ranges.items() if v is not None})
+        given = {k: v for k, v in ranges.items() if v is not None}
+        if args.axis_set:
+            chosen = axis_set(args.axis_set)
+            plan.set_name = chosen.name
+            extra = {name: given.get(name, (AXES[name].low, AXES[name].high) if name in AXES else (math.nan,) * 2)
+                     for name in ranges}  # --vary with a set: an added axis, or a set axis's range replaced
+            plan.samples = draw_set(chosen, args.runs, args.seed, extra)
+        else:
+            names = list(ranges) or list(DEFAULT_MONTE_CARLO_AXES)
+            plan.samples = monte_carlo(names, args.runs, args.seed, given)
         plan.seeds = [args.seed + index for index in range(len(plan.samples))]
     return plan
 
@@ -485,13 +587,26 @@ def list_axes(stream: TextIO = sys.stdout) -> None:
     stream.write("or any plant parameter by its dotted path (e.g. belt.stiffness_n_per_m=50e6:60e6)\n")
 
 
+def list_sets(stream: TextIO = sys.stdout) -> None:
+    for chosen in SETS.values():
+        stream.write(f"{chosen.name}: {chosen.what} (docs/uncertainty.md)\n")
+        for r in chosen.ranges:
+            unit = AXES[r.axis].unit if r.axis in AXES else ""
+            bounds = f"{r.low:.4g}..{r.high:.4g}"
+            stream.write(f"  {r.axis:22s} {bounds:14s} {unit:4s} {r.source}\n")
+
+
 def run_sweep_command(args: argparse.Namespace) -> int:
-    if args.list_axes:
-        list_axes()
+    if args.list_axes or args.list_sets:
+        if args.list_axes:
+            list_axes()
+        if args.list_sets:
+            list_sets()
         return 0
     plan = plan_from_arguments(args)
     folder = Path(args.out or f"sweep-{Path(plan.scenario).stem}")
-    print(f"ttb sweep: {plan.scenario}, {len(plan.samples)} runs ({plan.method}), {plan.engine} engine",
+    drawn = f"{plan.method} of {plan.set_name}" if plan.set_name else plan.method
+    print(f"ttb sweep: {plan.scenario}, {len(plan.samples)} runs ({drawn}), {plan.engine} engine",
           file=sys.stderr)
     records, wall = run_sweep(plan, Progress(len(plan.samples)))
     summary = summarise(plan, records, wall)
