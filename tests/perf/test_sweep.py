@@ -148,7 +148,7 @@ def test_summary_files_carry_the_refusals_and_trips(tmp_path):
     assert "## Fault trips" in markdown and "| 3 | PRESSURE_UP_EXT | 2 |" in markdown
     assert "## Refused runs" in markdown and "## Failing runs" in markdown
     rows = list(csv.DictReader((tmp_path / "runs.csv").open()))
-    assert [(r["passed"], r["refused"], r["fault_word"]) for r in rows[:3]] == [("1", "0", "0"), ("0", "1", "0"),
+    assert [(r["passed"], r["refused"], r["fault_bits"]) for r in rows[:3]] == [("1", "0", "0"), ("0", "1", "0"),
                                                                                ("0", "0", "72")]
 
 

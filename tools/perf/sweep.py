@@ -10,7 +10,7 @@ in a worker process with its own copy of the PLC library; a progress bar
 counts the runs. Results land in the output folder:
 
     runs.csv       one row per run: the varied values, the noise seed, pass/fail,
-                   refused, the fault word (OR over the run), each requirement
+                   refused, fault_bits (FaultWord ORed over the run), each requirement
                    check's value and verdict, the run's wall time
     summary.json   how many passed, were refused and failed, the worst case (the
                    run whose tightest check has the least margin, with its values),
@@ -374,7 +374,7 @@ def _write_table(path: Path, records: list[RunRecord], axes: list[str]) -> None:
     names = list(dict.fromkeys(c["name"] for r in records for c in r.checks))
     with path.open("w", newline="") as handle:
         writer = csv.writer(handle)
-        writer.writerow(["run", *axes, "seed", "passed", "refused", "fault_word", "least_margin", *names,
+        writer.writerow(["run", *axes, "seed", "passed", "refused", "fault_bits", "least_margin", *names,
                          *(f"{n}.passed" for n in names), "wall_s", "worker", "error"])
         for r in records:
             by_name = {c["name"]: c for c in r.checks}
