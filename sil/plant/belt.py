@@ -121,6 +121,12 @@ def belt_stress_mpa(p, pos_ext_m, pos_int_m, belt_speed_m_s):
 
 
 @njit(cache=True, inline="always")
+def edge_stretch_min_mm(p, pos_ext_m, pos_int_m):
+    """The less stretched edge's travel past its contact position [mm]: <= 0 while that edge is slack."""
+    return 1e3 * min(pos_ext_m - p[P_ACT_EXT + A_CONTACT], pos_int_m - p[P_ACT_INT + A_CONTACT])
+
+
+@njit(cache=True, inline="always")
 def misalignment_mm(p, pos_ext_m, pos_int_m):
     """dxi [mm] of the drift law in its frame (belt.drift_frame): the raw piston difference
     less the frame's offset (the contact positions' difference, or 0 for the raw frame)."""

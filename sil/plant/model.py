@@ -27,8 +27,8 @@ import numpy as np
 
 from numba import carray, cfunc, njit
 
-from sil.plant.belt import (belt_forces, belt_stress_mpa, drift_rate_mm_s, lateral_grip_n, lateral_slip_mm_s,
-                            misalignment_mm)
+from sil.plant.belt import (belt_forces, belt_stress_mpa, drift_rate_mm_s, edge_stretch_min_mm, lateral_grip_n,
+                            lateral_slip_mm_s, misalignment_mm)
 from sil.plant.chamber import pressure_rate
 from sil.plant.drive import RPM_PER_RAD_S, drive_update
 from sil.plant.interface import OUTPUT_SIGNATURE, STEP_SIGNATURE
@@ -119,6 +119,7 @@ OUTPUTS = (
     "lateral_grip_n", "lateral_slip_mm_s", "longitudinal_grip_ratio",
     "belt_run_off",  # 1.0 when the belt sits at its run-off limit
     "belt_stress_mpa",  # bending + centrifugal + tight side at the more stretched edge (limit 440 MPa, brief 2)
+    "belt_edge_stretch_min_mm",  # the less stretched belt edge's travel past contact: <= 0 when that edge is slack
     "pin_ext", "pin_int",  # 0 free, 1 stuck by friction, 2 at the retracted stop, 3 at the extended stop
     "volume_in_up_ext_cm3", "volume_in_dw_ext_cm3", "volume_in_up_int_cm3", "volume_in_dw_int_cm3",
     "substeps",  # RK4 steps taken in the last scan
@@ -127,8 +128,8 @@ OUTPUTS = (
  Y_FBELT_EXT, Y_FBELT_INT, Y_ETA, Y_ETA_MEAS, Y_SPEED_RPM, Y_BELT_KMH, Y_MISALIGN, Y_CAV_COUNT,
  Y_POS_EXT_MEAS, Y_POS_INT_MEAS, Y_PUP_EXT_MEAS, Y_PDW_EXT_MEAS, Y_PUP_INT_MEAS, Y_PDW_INT_MEAS,
  Y_SPEED_MEAS, Y_THRUST_EXT, Y_THRUST_INT, Y_SPOOL_EXT, Y_SPOOL_INT, Y_DRIVE_TORQUE,
- Y_TYRE_LONG, Y_TYRE_LAT, Y_LAT_GRIP, Y_LAT_SLIP, Y_LONG_GRIP_RATIO, Y_RUN_OFF, Y_BELT_STRESS, Y_PIN_EXT, Y_PIN_INT,
- Y_VOL_UP_EXT, Y_VOL_DW_EXT, Y_VOL_UP_INT, Y_VOL_DW_INT, Y_SUBSTEPS) = range(len(OUTPUTS))
+ Y_TYRE_LONG, Y_TYRE_LAT, Y_LAT_GRIP, Y_LAT_SLIP, Y_LONG_GRIP_RATIO, Y_RUN_OFF, Y_BELT_STRESS, Y_EDGE_STRETCH,
+ Y_PIN_EXT, Y_PIN_INT, Y_VOL_UP_EXT, Y_VOL_DW_EXT, Y_VOL_UP_INT, Y_VOL_DW_INT, Y_SUBSTEPS) = range(len(OUTPUTS))
 
 # LLVM's value-safe fast-math subset for step (fused multiply-add, reciprocals): no nnan/ninf, so
 # NaN and inf keep their IEEE meaning. No reassoc: how LLVM reassociates depends on the code around,
@@ -565,6 +566,7 @@ def output(x, u, p, t_s, y):
     y[Y_LONG_GRIP_RATIO] = x[X_LONG_GRIP_RATIO]
     y[Y_RUN_OFF] = 1.0 if abs(eta - p[P_ETA_CENTRE_MM]) >= p[P_ETA_RUNOFF_MM] else 0.0
     y[Y_BELT_STRESS] = belt_stress_mpa(p, pos_e, pos_i, x[X_OMEGA] * p[P_ROLLER_R])
+    y[Y_EDGE_STRETCH] = edge_stretch_min_mm(p, pos_e, pos_i)
     y[Y_PIN_EXT] = x[X_PIN_EXT]
     y[Y_PIN_INT] = x[X_PIN_INT]
     y[Y_VOL_UP_EXT] = 1e6 * x[X_EXT + XA_VOL_UP]

@@ -49,7 +49,8 @@ FAULT_BITS = {"ESTOP": 0, "POSITION_EXT": 1, "POSITION_INT": 2, "PRESSURE_UP_EXT
 # Status word bits (plc/POUs/Operation/FB_OperatorParameters.st, PRG_Main).
 STATUS_BITS = {"APPROACH_SPEED": 0, "CONTACT_FORCE": 1, "PRELOAD_SPEED": 2, "PRELOAD_FORCE": 3,
                "CENTRE_POSITION": 4, "MANUAL_RATE": 5, "MANUAL_REF_EXT": 6, "MANUAL_REF_INT": 7, "TYRE_LOAD": 8,
-               "RELEASE_REFUSED": 9, "MANUAL_REFUSED": 10, "GRIP_LOW": 11, "BUDGET_LIMIT": 12}
+               "RELEASE_REFUSED": 9, "MANUAL_REFUSED": 10, "GRIP_LOW": 11, "BUDGET_LIMIT": 12,
+               "LEARNING": 13, "SPEED_HELD": 14, "OUT_OF_REACH": 15}
 
 
 def km_h_to_rpm(speed_km_h: float) -> float:

@@ -41,8 +41,8 @@ PREDICTION_TOLERANCE = 0.25  # settling within 25 % of the linear prediction
 STEADY_ERROR_LIMIT_MM = 0.05
 # `ttb design`'s linear prediction of the centring step (tools.design.analysis.predict_centring_step,
 # discrete loop with the scan delay); tests/application checks these against the design.
-PREDICTED_SETTLING_TIME_5PCT_S = 5.077
-PREDICTED_OVERSHOOT_PCT = 2.418
+PREDICTED_SETTLING_TIME_5PCT_S = 4.216
+PREDICTED_OVERSHOOT_PCT = 0.116
 SPIN_WINDOW_MM = 1.0  # the belt stays within +-1 mm of centre while spinning up
 SPIN_OBSERVE_S = 20.0  # after reaching speed
 

@@ -13,7 +13,8 @@ from its force-balanced position, (xi_e - xi_min_e) - (xi_i - xi_min_i).
 The application lets the belt turn only in TENSIONED, where the centring
 acts and sets the misalignment itself; it has no mode that turns the belt
 under fixed position references. So the rig holds the drive-enable
-terminal on (DriveEnable held at raw 1 by `Rig.inject_fault`) while the
+terminal on (DriveEnable held at raw 1 by `Rig.inject_fault`, and the drive's
+speed-limit channel at its full scale) while the
 operator's speed set point spins the belt at SPEED_RPM; everything else is
 the PLC's (position loops, faults: the belt must stay inside the PLC's
 +-5 mm lateral window, or it trips).
@@ -65,6 +66,8 @@ SETTLE_S = 0.3  # the loops settle on a new misalignment (a step of the manual r
 APPROACH_RATE_MM_S = 3.0  # the first approach to the tensioned positions (brief 4.2's approach speed)
 POLL_SCANS = 10
 TIMEOUT_S = 60.0
+POINT_TIME_FACTOR = 4.0  # a point ends after 4 x the time MAX_TURNS take at SPEED_RPM
+DRIVE_LIMIT_OPEN_RAW = 32767.0  # +10 V on the speed-limit channel: 1000 rpm, no limit
 
 
 def drift_characterization(plc: PlcLibrary, misalignments_mm: tuple[float, ...] = MISALIGNMENTS_MM,
@@ -78,12 +81,14 @@ def drift_characterization(plc: PlcLibrary, misalignments_mm: tuple[float, ...] 
     _impose(rig, xi_min, BENCH_ZERO_MM, APPROACH_RATE_MM_S)
     start_s = rig.time_s
     rig.inject_fault("DriveEnable", "stuck_raw", 1.0)
+    rig.inject_fault("DriveSpeedLimitRaw", "stuck_raw", DRIVE_LIMIT_OPEN_RAW)  # the PLC limits only a tensioned belt
     spin(rig, SPEED_RPM, SPIN_UP_S)
     points = [_measure_point(rig, xi_min, dxi) for dxi in misalignments_mm]
     _impose(rig, xi_min, BENCH_ZERO_MM)
     rig.set_plant_input("roller_speed_ref_rpm", 0.0)
     run_until_output(rig, "RollerSpeed_rpm", lambda v: abs(v) < 1.0, TIMEOUT_S)
     rig.inject_fault("DriveEnable", "none")
+    rig.inject_fault("DriveSpeedLimitRaw", "none")
     rig.run(0.5)
     trace = rig.trace
     slope, zero = fit_drift_line([(p["misalignment_mm"], p["drift_mm_per_turn"]) for p in points])
@@ -146,8 +151,9 @@ def _measure_point(rig: Rig, xi_min: tuple[float, float], dxi_mm: float) -> dict
     start = rig.scan
     start_mm = _lateral(rig)
     turns = 0.0
+    deadline = rig.time_s + POINT_TIME_FACTOR * MAX_TURNS * 60.0 / SPEED_RPM  # a belt that does not turn ends too
     while abs(_lateral(rig) - start_mm) < WALK_MM and turns < MAX_TURNS \
-            and abs(_lateral(rig) - BELT_CENTRE_MM) < WINDOW_MM:
+            and abs(_lateral(rig) - BELT_CENTRE_MM) < WINDOW_MM and rig.time_s < deadline:
         rig.run_scans(POLL_SCANS)
         turns += POLL_SCANS * rig.period_s * rig.output("RollerSpeed_rpm") / 60.0
     record = rig.trace.window(start * rig.period_s)

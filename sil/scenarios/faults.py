@@ -21,12 +21,12 @@ import numpy as np
 
 from sil.io.codec import TYPE_CODES, read_raw
 from sil.plant.model import X_ETA
-from sil.plant.params import A_FS, P_ACT_EXT
+from sil.plant.params import A_CONTACT, A_FS, P_ACT_EXT, P_ACT_INT
 from sil.plc import PlcLibrary
 from sil.rig import Rig
 from sil.scenarios.base import Check, ScenarioResult
-from sil.scenarios.bench import (BELT_CENTRE_MM, N_PER_KN, POLL_S, STATE_CODES, bench_rig, has_fault,
-                                 km_h_to_rpm, spin, tension)
+from sil.scenarios.bench import (BELT_CENTRE_MM, N_PER_KN, POLL_S, STATE_CODES, bench_plant_params, bench_rig,
+                                 has_fault, km_h_to_rpm, spin, tension)
 from sil.trace import Trace
 
 RUN_SPEED_KM_H = 40.0
@@ -43,7 +43,8 @@ WINDOW_MM = 5.0  # ST_BenchParameters.LateralWindow_mm
 MAX_FORCE_KN = 69.5  # ST_BenchParameters.OverForceTrip_N
 RELIEVED_KN = 63.5  # ThrustBudget_N - RELIEF_MARGIN_N, with one scan's overshoot
 MISALIGNMENT_KEPT_MM = 0.05  # the relief moves both pistons alike: the belt's course stays
-SENSOR_OFFSET_BAR = 12.0  # a drifted transducer: +6 kN on the external estimate
+SENSOR_OFFSET_BAR = 21.0  # a drifted transducer: +10.6 kN on an estimate
+BELT_SHORTENING_MM = 0.55  # the belt reacts 0.55 mm earlier on both sides (a roller grown hot): +15 kN each
 JAMMED_STATIC_FRICTION_N = 1.0e7  # a seized piston
 WET_TYRE = {"tyre_fz_n": 10000.0, "tyre_mu_y": 1.5, "contact_wet": 1.0}  # 15 kN sideways on a wet belt
 NO_TYRE = {"tyre_fz_n": 0.0, "tyre_mu_y": 0.0, "contact_wet": 0.0}
@@ -232,9 +233,29 @@ def _freeze(signal: str):
     return action
 
 
+def _all(*actions):
+    def action(rig: Rig) -> None:
+        for each in actions:
+            each(rig)
+    return action
+
+
 def _heal(signal: str):
     def action(rig: Rig) -> None:
         rig.inject_fault(signal, "none")
+    return action
+
+
+def _belt_contact_shift(shift_mm: float):
+    """Both contact positions shifted from the bench's (a belt that shrank, a roller grown hot): the
+    same piston positions then stretch the belt more on both sides, the misalignment unchanged.
+    The over-force case needs it: a pressure transducer's drift alone no longer makes an
+    over-force, since the split of dxi_ref holds the belt straight at 46.6 kN, 23 kN under the
+    trip; 0.55 mm puts the external side at 61 kN, and the transducer's drift makes 72 kN of it."""
+    def action(rig: Rig) -> None:
+        belt = bench_plant_params().belt  # the bench of this run, variation included
+        rig.p[P_ACT_EXT + A_CONTACT] = 1e-3 * (belt.contact_ext_mm + shift_mm)
+        rig.p[P_ACT_INT + A_CONTACT] = 1e-3 * (belt.contact_int_mm + shift_mm)
     return action
 
 
@@ -276,8 +297,10 @@ CASES: dict[str, FaultCase] = {c.name: c for c in (
     FaultCase("fault-position-sensor", "external position transducer error, belt running", ("POSITION_EXT",),
               _set(PosExtError=True), _set(PosExtError=False),
               extra=lambda r, d, t: _ext_locked(r, d, t) + _belt_stops(r, d, t)),
-    FaultCase("fault-overforce", "external pressure transducer drifts +12 bar: estimated over-force at 150 km/h",
-              ("OVERSTRESS", "OVERFORCE_EXT"), _inject("PressUpExtRaw", "offset", SENSOR_OFFSET_BAR), _heal("PressUpExtRaw"),
+    FaultCase("fault-overforce", "a belt tighter by 0.55 mm (61 kN held on the external side) and the external "
+              "pressure transducer drifted +21 bar: estimated over-force at 150 km/h", ("OVERSTRESS", "OVERFORCE_EXT"),
+              _all(_belt_contact_shift(-BELT_SHORTENING_MM), _inject("PressUpExtRaw", "offset", SENSOR_OFFSET_BAR)),
+              _all(_belt_contact_shift(0.0), _heal("PressUpExtRaw")),
               speed_km_h=HALT_SPEED_KM_H, spin_s=30.0, extra=lambda r, d, t: _relieved(r, d, t) + _belt_stops(r, d, t)),
     FaultCase("fault-lateral", "wet belt, tyre pushing sideways: the belt leaves its window", ("LATERAL",),
               _plant(WET_TYRE), _recentre, on_trip=_plant(NO_TYRE), detect_s=FAULT_OBSERVE_S,

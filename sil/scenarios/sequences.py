@@ -95,8 +95,12 @@ def release(plc: PlcLibrary) -> ScenarioResult:
     refused = has_status(rig.output("StatusWord"), "RELEASE_REFUSED")
     rig.set_input("HmiRelease", False)
     rig.run(1.0)
+    # the refused request must leave each side's reaction where the centring holds it (the split of
+    # dxi_ref puts the two sides apart by K dxi_ref / 6 while the belt turns: docs/application.md)
+    before = rig.trace.window(t_refused - 1.0, t_refused)
     kept = rig.trace.window(t_refused)
-    kept_force = float(min(np.min(kept["force_belt_ext_n"]), np.min(kept["force_belt_int_n"]))) / N_PER_KN
+    kept_force = float(max(np.max(np.abs(kept[name] - np.mean(before[name])))
+                           for name in ("force_belt_ext_n", "force_belt_int_n"))) / N_PER_KN
     # stop the belt, then release
     rig.set_plant_input("roller_speed_ref_rpm", 0.0)
     run_until_output(rig, "RollerSpeed_rpm", lambda v: abs(v) < 1.0, RELEASE_TIMEOUT_S)
@@ -110,7 +114,7 @@ def release(plc: PlcLibrary) -> ScenarioResult:
     after = rig.trace.window(t_release)
     checks = [
         Check("refused_while_turning", float(refused), 0.5, ">"),
-        Check("tension_kept_while_turning_kN", kept_force, PRELOAD_KN * (1.0 - FORCE_TOLERANCE), ">"),
+        Check("tension_change_while_turning_kN", kept_force, PRELOAD_KN * FORCE_TOLERANCE, "<"),
         Check("released", float(finished is not None), 0.5, ">"),
         Check("slack_force_kN", max(rig.plant_value("force_belt_ext_n"), rig.plant_value("force_belt_int_n"))
               / N_PER_KN, SLACK_KN, "<"),
@@ -119,7 +123,7 @@ def release(plc: PlcLibrary) -> ScenarioResult:
     ]
     metrics = {"release_duration_s": float("inf") if finished is None else finished - t_release,
                "parked_ext_mm": rig.plant_value("pos_ext_mm"), "parked_int_mm": rig.plant_value("pos_int_mm"),
-               "min_force_while_refused_kN": kept_force}
+               "max_force_change_while_refused_kN": kept_force}
     return ScenarioResult("release", metrics, checks, rig.trace, PLOT_GROUPS)
 
 

@@ -16,7 +16,7 @@ from tools.design.analysis import (
     predict_centring_step,
     predict_position_step,
 )
-from tools.design.reference import CentringControllerReference, PositionControllerReference
+from tools.design.reference import CentringControllerReference, CentringReferenceFilter, PositionControllerReference
 
 LOOPS = {"position": position_loop, "centering": centring_loop}
 
@@ -114,7 +114,12 @@ def test_centring_step_prediction_matches_the_lreal_controller_in_the_loop() -> 
     step_mm = 2.0
     gp_times_n = loop.plant.scaled(speed_rpm, "Gp")
     physical = type(loop)(loop.requirements, gp_times_n, loop.design)
-    out = _closed_loop_with_reference(physical, lambda e: ref.step(e, speed_rpm), step_mm, 30_000)
+    reference = CentringReferenceFilter(initial_mm=0.0)  # the FB filters the reference: e_f = F r - y
+
+    def controller(error: float) -> float:
+        return ref.step(error - (step_mm - reference.step(step_mm)), speed_rpm)
+
+    out = _closed_loop_with_reference(physical, controller, step_mm, 30_000)
     overshoot, settling = _metrics(out, step_mm, loop.period_s)
     assert overshoot == pytest.approx(prediction.overshoot_pct, abs=0.01)
     assert settling == pytest.approx(prediction.settling_time_5pct_s, abs=1.5e-3)

@@ -40,9 +40,13 @@ def test_position_coefficients_follow_the_fb_formulas_in_float32() -> None:
 def test_centring_coefficients_are_lreal_and_its_poles_sit_close_to_one() -> None:
     d = centring_design()
     assert d.precision == "LREAL"
-    assert [f.name for f in d.fields] == ["SamplePeriod_s", "IntegratorGain", "Pole1", "Gain1", "Pole2", "Gain2"]
-    assert 1.0 - d.field_value("Pole1") == pytest.approx(3.2e-3, rel=0.01)
-    assert 1.0 - d.field_value("Pole2") == pytest.approx(3.2e-4, rel=0.01)
+    assert [f.name for f in d.fields] == ["SamplePeriod_s", "IntegratorGain", "Pole1", "Gain1", "Pole2", "Gain2",
+                                          "ReferencePole", "ReferenceGain"]
+    assert 1.0 - d.field_value("Pole1") == pytest.approx(2.0e-2, rel=0.01)  # p1 = 20 rad/s
+    assert 1.0 - d.field_value("Pole2") == pytest.approx(1.0e-2, rel=0.01)  # p2 = 10 rad/s
+    assert 1.0 - d.field_value("ReferencePole") == pytest.approx(5.0e-4, rel=0.01)  # c = 0.5 rad/s
+    # the reference filter has unit gain at DC: a + 2 g = 1
+    assert d.field_value("ReferencePole") + 2.0 * d.field_value("ReferenceGain") == pytest.approx(1.0, abs=1e-15)
     # Sum of the sections' and the integrator's direct gains: the Tustin image's gain at z -> inf
     # equals Gc's Tustin value at s = 2/T, a second route to the same numbers.
     tustin = ct.c2d(ct.ss(centring_controller_at_1rpm().tf()), T, method="tustin")

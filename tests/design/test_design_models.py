@@ -9,7 +9,9 @@ import pytest
 from tools.design.models import (
     BELT,
     actuator_plant,
+    brief_centring_controller_at_1rpm,
     centring_controller_at_1rpm,
+    centring_reference_filter,
     centring_plant_per_rpm,
     position_controller,
     positioned_actuator,
@@ -45,12 +47,13 @@ def test_positioned_actuator_is_flat_below_1_hz() -> None:
         assert 20 * math.log10(abs(g(2j * math.pi * f_hz))) == pytest.approx(0.0, abs=1.0)
 
 
-def test_centring_plant_matches_the_brief_gain_4061e4_per_rpm() -> None:
+def test_centring_plant_is_twice_the_brief_gain_4061e4_per_rpm() -> None:
+    """Brief: Gp = 4.061e4 (s+50)(s+10) / (s (s+550)^2 (s+19)(s^2+41.8 s+484)) n with its factor 0.5;
+    the application's logic moves both pistons (dxi_ref reaches the roller whole): twice that."""
     gp = centring_plant_per_rpm()
-    # Brief: Gp = 4.061e4 (s+50)(s+10) / (s (s+550)^2 (s+19)(s^2+41.8 s+484)) n
     s = 0.7j
     brief = 4.061e4 * (s + 50) * (s + 10) / (s * (s + 550) ** 2 * (s + 19) * (s**2 + 41.8 * s + 484))
-    assert complex(gp(s)) == pytest.approx(brief, rel=1e-3)
+    assert complex(gp(s)) == pytest.approx(2.0 * brief, rel=1e-3)
 
 
 def test_belt_speed_and_ripple_frequency_at_150_km_h() -> None:
@@ -60,4 +63,6 @@ def test_belt_speed_and_ripple_frequency_at_150_km_h() -> None:
 
 def test_describe_prints_the_factored_form() -> None:
     assert position_controller().describe() == "5120 (s + 0.67) / (s (s + 160))"
-    assert centring_controller_at_1rpm().describe() == "358.4 (s + 0.2) (s + 0.02) / (s (s + 3.2) (s + 0.32))"
+    assert centring_controller_at_1rpm().describe() == "20000 (s + 0.5) / (s (s + 10) (s + 20))"
+    assert brief_centring_controller_at_1rpm().describe() == "358.4 (s + 0.2) (s + 0.02) / (s (s + 3.2) (s + 0.32))"
+    assert centring_reference_filter().describe() == "0.5 / (s + 0.5)"

@@ -119,14 +119,15 @@ class _Float32Centring(CentringControllerReference):
 
 def test_a_real_precision_centring_integrator_would_stop_integrating_small_errors() -> None:
     """Why the centring DUT is LREAL: holding about 1.5 mm (the structural misalignment),
-    a 0.01 mm error at 150 km/h must still move the integrator."""
+    a 0.0005 mm error at 150 km/h must still move the integrator (3e-8 mm per scan, a
+    quarter of a float32 step there)."""
     speed_rpm = 795.8
     moved = {}
     for cls in (CentringControllerReference, _Float32Centring):
         ref = cls(output_limit_mm=UNLIMITED)
         ref.state[0] = 1.5
-        ref.run(np.full(10_000, 0.01), speed_rpm)
+        ref.run(np.full(10_000, 0.0005), speed_rpm)
         moved[cls.dtype] = ref.integral_mm - 1.5
-    expected = 2 * ref.design.integrator_gain * 0.01 / speed_rpm * 10_000
+    expected = 2 * ref.design.integrator_gain * 0.0005 / speed_rpm * 10_000
     assert moved[np.float64] == pytest.approx(expected, rel=1e-3)
     assert abs(moved[np.float32]) < 0.1 * expected

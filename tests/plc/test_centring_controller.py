@@ -7,6 +7,7 @@ import math
 import numpy as np
 import pytest
 
+from tools.design.discretize import centring_design
 from tools.design.reference import CentringControllerReference
 
 MAX_RPM = 795.8  # 150 km/h (brief 1)
@@ -40,7 +41,8 @@ def test_what_the_integrator_learned_survives_a_speed_change(units):
     run(units, 30000, Position_mm=12.8, Speed_rpm=200.0)  # 0.2 mm error: the integrator learns
     settled = run(units, 20000, Position_mm=13.0)  # zero error: the sections decay, the integral stays
     learned = settled["DxiRef_mm"][-1]
-    assert learned == pytest.approx(1.4 / 200.0 * 0.2 * 30.0, rel=0.05), "A/n * error * time (A = 1.4 rpm/s)"
+    a = centring_design().fractions.integrator_residue
+    assert learned == pytest.approx(a / 200.0 * 0.2 * 30.0, rel=0.05), "A/n * error * time"
     change = run(units, 1000, Position_mm=13.0, Speed_rpm=100.0)["DxiRef_mm"]
     assert np.max(np.abs(change - learned)) < 1e-4, "a speed change with no error must not move dxi_ref"
 

@@ -22,7 +22,7 @@ SPEED_RPM = 795.8  # 150 km/h
 POSITION_MM = 10.0  # inside the controller's plausible range
 POSITION_AMPLITUDE_MM = 0.2  # keeps the command inside +-30 % at 0.1 Hz
 CENTRE_MM = 13.0
-CENTRING_AMPLITUDE_MM = 1.0  # keeps dxi_ref inside +-4 mm at 1 mHz
+CENTRING_AMPLITUDE_MM = 0.1  # keeps dxi_ref inside +-4 mm at 1 mHz (A/(omega n) = 10 mm per mm there)
 
 
 def compare(measured, continuous: np.ndarray) -> tuple[float, float]:

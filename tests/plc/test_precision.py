@@ -1,10 +1,12 @@
 """REAL or LREAL: each controller's precision, proven over 1 h of simulated running.
 
-Centring: at 150 km/h and a dxi_ref near 2.9 mm (the bench's zero-drift
-point), one scan adds IntegratorGain * 2 e / n = 1.8e-9 mm per 0.001 mm of
-error to the integrator, while a REAL near 2.9 mm resolves 2.4e-7 mm: a REAL
-integrator would not move for errors below about 0.07 mm, more than the
-0.05 mm steady-error requirement. The LREAL FB must integrate them exactly.
+Centring: at 150 km/h and a dxi_ref near 2.9 mm, one scan adds
+IntegratorGain * 2 e / n = 6.3e-8 mm per 0.001 mm of error to the
+integrator (A = 50 rpm/s), while a REAL near 2.9 mm resolves 2.4e-7 mm: a
+REAL integrator would not move for errors below about 0.004 mm, and the
+reference filter's state (its pole within 5e-4 of 1) would stall a few
+thousandths of a mm short of a new reference. The LREAL FB must integrate
+them exactly.
 Position: its increments are far above REAL's resolution; REAL suffices and
 stays on the float64 law for the hour."""
 from __future__ import annotations
@@ -12,14 +14,15 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from tools.design.discretize import centring_design
 from tools.design.reference import CentringControllerReference, PositionControllerReference
 
 HOUR_SCANS = 3_600_000
 CHUNK = 360_000
 SPEED_RPM = 795.8
 ZERO_DRIFT_DXI_MM = 2.9
-SMALL_ERROR_MM = 0.03  # well inside the 0.05 mm requirement
-INTEGRATOR_RPM_PER_S = 1.4  # A of Gc_eta n = A/s + ...
+SMALL_ERROR_MM = 0.001  # below what a REAL integrator would see
+INTEGRATOR_RPM_PER_S = centring_design().fractions.integrator_residue  # A of Gc_eta n = A/s + ...
 
 
 class RealCentringLaw(CentringControllerReference):

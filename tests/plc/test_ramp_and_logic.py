@@ -1,4 +1,4 @@
-"""FB_RampGenerator (mm/s) and FB_ControlLogic (brief 4.1)."""
+"""FB_RampGenerator (mm/s) and FB_ControlLogic (dxi_ref shared by both pistons)."""
 from __future__ import annotations
 
 import numpy as np
@@ -32,8 +32,10 @@ def test_slow_ramp_keeps_its_speed_over_a_long_travel(units):
     assert out["Output_mm"][-1] == pytest.approx(70.0, abs=1e-4)
 
 
-@pytest.mark.parametrize("dxi, ext, int_", [(0.0, 31.0, 35.0), (2.0, 32.0, 35.0), (-3.0, 31.0, 36.5),
-                                            (4.0, 33.0, 35.0)])
-def test_control_logic_halves_dxi_and_never_goes_below_the_minimum(units, dxi, ext, int_):
+@pytest.mark.parametrize("dxi, ext, int_", [(0.0, 31.0, 35.0), (2.0, 32.0, 34.0), (-3.0, 29.5, 36.5),
+                                            (4.0, 33.0, 33.0)])
+def test_control_logic_moves_both_pistons_by_half_of_dxi(units, dxi, ext, int_):
     out = units.last("logic", DxiRef_mm=dxi, XiMinExt_mm=31.0, XiMinInt_mm=35.0)
     assert out["RefExt_mm"] == pytest.approx(ext) and out["RefInt_mm"] == pytest.approx(int_)
+    assert out["RefExt_mm"] - out["RefInt_mm"] == pytest.approx(31.0 - 35.0 + dxi), "the misalignment moves by dxi"
+    assert out["RefExt_mm"] + out["RefInt_mm"] == pytest.approx(66.0), "the sum, and so the total tension, stays"

@@ -204,6 +204,24 @@ class CentringControllerReference:
         return outputs
 
 
+class CentringReferenceFilter:
+    """The centring FB's reference filter in float64: R_f[k] = a R_f[k-1] + g (r[k] + r[k-1]).
+
+    Starts at rest on `initial_mm` (the FB rests it on the reference when disabled or preset).
+    """
+
+    def __init__(self, design: ControllerDesign | None = None, initial_mm: float = 0.0) -> None:
+        d = design or centring_design()
+        self.pole, self.gain = d.reference_pole, d.reference_gain
+        self.value = self.previous = float(initial_mm)
+
+    def step(self, reference_mm: float) -> float:
+        """One scan: the filtered reference [mm]."""
+        self.value = self.pole * self.value + self.gain * (reference_mm + self.previous)
+        self.previous = float(reference_mm)
+        return self.value
+
+
 @dataclass(frozen=True)
 class FrequencyResponse:
     """Measured response at exact frequencies [Hz] (snapped to whole periods of the window)."""

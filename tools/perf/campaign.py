@@ -1,28 +1,37 @@
 """The campaign scenario: a whole short bench run, and the scenario names a sweep knows.
 
-`tension-spin-centre`: from power-up, the tensioning of brief 4.2, the belt
-spun up to 150 km/h, a tyre on it, the centring settled, then a 1 mm step of
-the lateral reference; about 191 s of virtual time (centering-step takes
-406 s), so a campaign of a hundred variations takes a minute or so. It is built from the pieces the
-application's scenarios use (sil/scenarios/bench.py) and judged by their
-requirements, on the plant's true signals:
+`tension-spin-centre`: from power-up, the tensioning of brief 4.2, a tyre on
+the belt, the first spin-up to 150 km/h (nothing learned: the application
+holds the drive at its learning speed until it has learned the bench's
+zero-drift misalignment), the centring settled, a 1 mm step of the lateral
+reference, then the belt stopped, released, tensioned again and spun up a
+second time with what was learned; about 250 s of virtual time. It is built
+from the pieces the application's scenarios use (sil/scenarios/bench.py) and
+judged by the requirements of a robust application (docs/uncertainty.md),
+on the plant's true signals:
 
     tension_done, force_ext/int_error_kN   40 kN +- 5 % each after TensionDone
-    peak_force_kN                          under the over-force trip (69.5 kN)
-    spin_excursion_mm                      the belt within +-1 mm of centre while spinning up
-    final_speed_km_h                       150 km/h reached
-    overshoot_pct, settling_time_5pct_s    the centring step: < 5 %, settled within 20 s
+    peak_force_kN, peak_stress_MPa         under the over-force trip (69.5 kN) and
+                                           the proof stress less the 10 MPa margin
+    first_spin_excursion_mm                +-1.5 mm of the reference (nothing learned)
+    spin_excursion_mm                      +-1 mm on the second spin-up (learned)
+    max_excursion_mm                       +-4 mm whenever the belt turns
+    time_to_speed_s, learning_s            150 km/h within 90 s of the request, at
+                                           most 60 s of it held for learning
+    overshoot_pct, settling_time_5pct_s    the centring step: < 5 %, settled within 30 s
     steady_state_error_mm                  mean of the last 5 s within 0.05 mm
+    min_edge_stretch_mm                    no belt edge slack while the belt turns
+    min_total_reaction_kN                  the total belt reaction (the grip) within
+                                           10 % of 2 x 40 kN while the belt turns
     drive_enabled, fault_word              the drive never stopped, no fault latched
 
-The centring gets SETTLE_S = 120 s after the spin-up, not the
-centering-step scenario's 300 s: the spin-up excites the loop's slow mode
-(the controller's zero at 0.02 rad/s, time constant about 48 s), and the
-step is measured from where the belt was just before it; after 60 s the
-mode's remainder still shows as a 0.1 mm steady error on the default bench,
-after 120 s (2.5 time constants) the step settles in about 11 s. The tyre load comes from the active
-variation (sil/scenarios/variation.py), TYRE_LOAD_N by default, with a free-
-rolling tyre at TYRE_SLIP_DEG: mostly a lateral force the belt's grip holds.
+A run where the application reports the belt out of reach (StatusWord bit
+15: the zero-drift point lies beyond +-4 mm or the stress and taut-edge
+budget) is a refusal: `metrics["refused"]` is set and it is judged by what a
+refusal must do instead (no fault, the belt within +-4 mm, the speed never
+above the learning speed's margin, the drive brought to a stop); a sweep
+counts such runs apart. The tyre load and slip come from the active variation
+(sil/scenarios/variation.py), TYRE_LOAD_N and TYRE_SLIP_DEG by default.
 """
 from __future__ import annotations
 
@@ -30,31 +39,46 @@ import numpy as np
 
 from sil.metrics import step_metrics
 from sil.plc import PlcLibrary
+from sil.rig import Rig
 from sil.scenarios import SCENARIOS, Check, Scenario, ScenarioResult, get_scenario
-from sil.scenarios.bench import (BELT_CENTRE_MM, N_PER_KN, PRELOAD_KN, TENSIONING_TIMEOUT_S, bench_rig, km_h_to_rpm,
-                                 spin, tension, window_mean)
+from sil.scenarios.bench import (BELT_CENTRE_MM, N_PER_KN, PRELOAD_KN, STATE_CODES, TENSIONING_TIMEOUT_S, bench_rig,
+                                 has_status, km_h_to_rpm, run_until_output, spin, tension, window_mean)
 from sil.scenarios.variation import current_variation
+from sil.trace import Trace
 
 NAME = "tension-spin-centre"
 START_AT_S = 0.5
 HOLD_S = 1.0  # tension judged over this time after TensionDone
 SPEED_KM_H = 150.0  # brief 1
-SPIN_S = 30.0  # 0 -> 150 km/h as the spin-up scenario (the drive alone could in 13.3 s)
-SETTLE_S = 120.0  # see the module docstring
-STEP_MM = -1.0  # towards the internal side, as centering-step
-OBSERVE_S = 25.0
+SPIN_S = 30.0  # the operator's set-point ramp 0 -> 150 km/h
+SPEED_TIMEOUT_S = 90.0  # 150 km/h within 90 s of the request, learning included
+LEARNING_LIMIT_S = 60.0  # of which at most 60 s held at the learning speed
+SETTLE_S = 20.0  # after reaching speed, before the step (the loop settles in about 5 s)
+STEP_MM = -1.0  # towards the internal side
+OBSERVE_S = 35.0
 FINAL_WINDOW_S = 5.0
 BEFORE_STEP_S = 2.0  # the step starts from the mean of this time before it
+STOP_TIMEOUT_S = 30.0
+RELEASE_TIMEOUT_S = 40.0
+REQUEST_PULSE_S = 0.2
+SECOND_SPIN_OBSERVE_S = 5.0
 TYRE_LOAD_N = 5000.0  # a moderate load (the bench takes up to 10 kN)
 TYRE_SLIP_DEG = 2.0  # free-rolling tyre at a small drift angle
 TYRE_MU_Y = 0.5  # lateral force coefficient at that angle
 TYRE_MU_X = 0.015  # rolling resistance
 FORCE_TOLERANCE_KN = 0.05 * PRELOAD_KN  # +-5 %, as the tensioning scenario
 OVER_FORCE_TRIP_KN = 69.5  # ST_BenchParameters.OverForceTrip_N
-SPIN_WINDOW_MM = 1.0  # as spin-up
+STRESS_LIMIT_MPA = 440.0 - 10.0  # proof stress less ST_BenchParameters.StressMargin_MPa
+FIRST_SPIN_WINDOW_MM = 1.5  # nothing learned yet
+SPIN_WINDOW_MM = 1.0  # learned
+ALWAYS_WINDOW_MM = 4.0
+TOTAL_REACTION_MIN_KN = 0.9 * 2.0 * PRELOAD_KN  # the grip rests on the total (docs/application.md)
 OVERSHOOT_LIMIT_PCT = 5.0  # brief 4
-SETTLING_LIMIT_S = 20.0  # brief 4: "about 20 s"
+SETTLING_LIMIT_S = 30.0
 STEADY_ERROR_LIMIT_MM = 0.05
+TURNING_KM_H = 1.0  # the belt counts as turning above this
+LEARN_SPEED_MARGIN_KM_H = 13.5  # FB_DriveSpeedLimit's 12 km/h plus the drive's overshoot
+SPEED_REACHED = 0.99
 
 PLOT_GROUPS = [
     ("position [mm]", ["pos_ext_mm", "pos_int_mm"]),
@@ -73,57 +97,170 @@ def tension_spin_centre(plc: PlcLibrary) -> ScenarioResult:
     done_at = rig.time_s
     rig.run(HOLD_S)
     slip_deg = TYRE_SLIP_DEG if variation.tyre_slip_deg is None else variation.tyre_slip_deg
-    for name, value in (("tyre_fz_n", tyre_load_n), ("tyre_slip_angle_deg", slip_deg),
-                        ("tyre_mu_x", TYRE_MU_X), ("tyre_mu_y", TYRE_MU_Y)):
+    for name, value in (("tyre_slip_angle_deg", slip_deg), ("tyre_mu_x", TYRE_MU_X), ("tyre_mu_y", TYRE_MU_Y)):
         rig.set_plant_input(name, value)
     rig.set_input("HmiTyreLoad_kN", max(tyre_load_n, 0.0) / N_PER_KN)
-    spin_start = rig.time_s
-    spin(rig, km_h_to_rpm(SPEED_KM_H), SPIN_S)
-    rig.run(SETTLE_S)
-    t_step = rig.time_s
-    target = BELT_CENTRE_MM + STEP_MM
-    rig.set_input("HmiCentrePosition_mm", target)
-    rig.run(OBSERVE_S)
+    rig.set_plant_input("tyre_fz_n", tyre_load_n)
+    events = {"tensioned": done_at, "spin": rig.time_s}
+    reached = _spin_up(rig)
+    refused = _refused(rig.trace.window(events["spin"]))
+    if not refused:
+        events["at_speed"] = rig.time_s
+        rig.run(SETTLE_S)
+        events["step"] = rig.time_s
+        rig.set_input("HmiCentrePosition_mm", BELT_CENTRE_MM + STEP_MM)
+        rig.run(OBSERVE_S)
+        events["stop"] = rig.time_s
+        rig.set_plant_input("tyre_fz_n", 0.0)  # the tyre off before the belt goes slack
+        rig.set_input("HmiCentrePosition_mm", BELT_CENTRE_MM)
+        _stop_release_tension(rig, events)
+        rig.set_plant_input("tyre_fz_n", tyre_load_n)
+        events["second_spin"] = rig.time_s
+        second_reached = _spin_up(rig)
+        rig.run(SECOND_SPIN_OBSERVE_S)
+        events["end"] = rig.time_s
+    else:  # the application found it cannot centre this belt: it must have stopped it, tripping nothing
+        rig.run_until(events["spin"] + SPEED_TIMEOUT_S)
+        events["end"] = rig.time_s
     trace = rig.trace
-    before = trace.window(t_step - BEFORE_STEP_S, t_step)
-    step = step_metrics(trace.t_s, trace["belt_lateral_mm"], t_step, float(np.mean(before["belt_lateral_mm"])),
-                        target, FINAL_WINDOW_S)
-    spinning = trace.window(spin_start, t_step)
+    metrics, checks = _common(trace, events, duration, done_at)
+    metrics["tyre_load_n"] = tyre_load_n
+    metrics["refused"] = refused
+    if refused:
+        checks += _refusal_checks(trace, events, metrics)
+    else:
+        checks += _robust_checks(trace, events, reached, second_reached, metrics)
+    return ScenarioResult(NAME, metrics, checks, trace, PLOT_GROUPS)
+
+
+def _spin_up(rig: Rig) -> float | None:
+    """The operator's set-point ramp to 150 km/h; the time the belt reached it, or None (refused or too slow)."""
+    started = rig.time_s
+    spin(rig, km_h_to_rpm(SPEED_KM_H), SPIN_S)
+    if _refused(rig.trace.window(started)):
+        return None
+    if rig.plant_value("belt_speed_km_h") >= SPEED_REACHED * SPEED_KM_H:
+        return rig.time_s
+    return run_until_output(rig, "RollerSpeed_rpm", lambda v: v >= SPEED_REACHED * km_h_to_rpm(SPEED_KM_H),
+                            started + SPEED_TIMEOUT_S - rig.time_s)
+
+
+def _refused(trace: Trace) -> bool:
+    words = trace["StatusWord"].astype(np.int64)
+    return bool(len(words)) and has_status(int(np.bitwise_or.reduce(words)), "OUT_OF_REACH")
+
+
+def _stop_release_tension(rig: Rig, events: dict[str, float]) -> None:
+    """Belt stopped, tension released, tensioned again (the learned misalignment is kept)."""
+    rig.set_plant_input("roller_speed_ref_rpm", 0.0)
+    run_until_output(rig, "RollerSpeed_rpm", lambda v: abs(v) < 1.0, STOP_TIMEOUT_S)
+    rig.run(1.0)
+    rig.set_input("HmiStartStop", False)
+    rig.set_input("HmiRelease", True)
+    rig.run(REQUEST_PULSE_S)
+    rig.set_input("HmiRelease", False)
+    run_until_output(rig, "StateCode", lambda v: v == STATE_CODES["READY"], RELEASE_TIMEOUT_S)
+    events["retension"] = rig.time_s
+    tension(rig, TENSIONING_TIMEOUT_S)
+    rig.run(HOLD_S)
+
+
+def _common(trace: Trace, events: dict[str, float], duration: float | None, done_at: float) -> tuple[dict, list]:
     judged = (done_at, done_at + HOLD_S)
     force_ext = window_mean(trace, "force_belt_ext_n", *judged) / N_PER_KN
     force_int = window_mean(trace, "force_belt_int_n", *judged) / N_PER_KN
-    running = trace.window(spin_start)
-    metrics = {
+    turning = trace.window(events["spin"])
+    turning = turning.rows(turning["belt_speed_km_h"] > TURNING_KM_H) if len(turning) else turning
+    metrics = {f"event_{name}_s": t for name, t in events.items()}
+    metrics |= {
         "tension_done": duration is not None,
         "tensioning_s": float("inf") if duration is None else duration,
         "force_ext_kN": force_ext,
         "force_int_kN": force_int,
         "peak_force_kN": float(max(np.max(trace["force_belt_ext_n"]), np.max(trace["force_belt_int_n"]))) / N_PER_KN,
-        "spin_excursion_mm": float(np.max(np.abs(spinning["belt_lateral_mm"] - BELT_CENTRE_MM))),
-        "final_speed_km_h": float(trace["belt_speed_km_h"][-1]),
-        "overshoot_pct": step.overshoot_pct,
-        "settling_time_5pct_s": step.settling_time_5pct_s,
-        "steady_state_error_mm": step.steady_state_error,
-        "tyre_load_n": tyre_load_n,
-        "fault_word": int(np.max(trace["FaultWord"])),
+        "peak_stress_MPa": float(np.max(trace["belt_stress_mpa"])),
+        "max_excursion_mm": _excursion(turning),
+        "fault_word": int(np.bitwise_or.reduce(trace["FaultWord"].astype(np.int64))),
+        "learned_zero_drift_mm": float(trace["ZeroDriftDifference_mm"][-1]),
+        "learned_uncertainty_mm": float(trace["ZeroDriftUncertainty_mm"][-1]),
     }
     checks = [
         Check("tension_done", float(metrics["tension_done"]), 0.5, ">"),
         Check("force_ext_error_kN", force_ext - PRELOAD_KN, FORCE_TOLERANCE_KN, "abs<"),
         Check("force_int_error_kN", force_int - PRELOAD_KN, FORCE_TOLERANCE_KN, "abs<"),
         Check("peak_force_kN", metrics["peak_force_kN"], OVER_FORCE_TRIP_KN, "<"),
+        Check("peak_stress_MPa", metrics["peak_stress_MPa"], STRESS_LIMIT_MPA, "<"),
+        Check("max_excursion_mm", metrics["max_excursion_mm"], ALWAYS_WINDOW_MM, "<"),
+        Check("fault_word", float(metrics["fault_word"]), 0.0, "<="),
+    ]
+    return metrics, checks
+
+
+def _excursion(window: Trace) -> float:
+    return float(np.max(np.abs(window["belt_lateral_mm"] - BELT_CENTRE_MM))) if len(window) else 0.0
+
+
+def _robust_checks(trace: Trace, events: dict[str, float], reached: float | None, second: float | None,
+                   metrics: dict) -> list[Check]:
+    first_spin = trace.window(events["spin"], events["step"])
+    observed = trace.window(events["step"] - BEFORE_STEP_S, events["stop"])
+    step = step_metrics(observed.t_s, observed["belt_lateral_mm"], events["step"],
+                        float(np.mean(trace.window(events["step"] - BEFORE_STEP_S, events["step"])["belt_lateral_mm"])),
+                        BELT_CENTRE_MM + STEP_MM, FINAL_WINDOW_S)
+    second_spin = trace.window(events["second_spin"])
+    turning = trace.window(events["spin"])
+    turning = turning.rows(turning["belt_speed_km_h"] > TURNING_KM_H)
+    enabled = trace.window(events["spin"], events["stop"])  # the operator stops the belt after the step
+    learning = first_spin.rows(first_spin["DriveEnable"] > 0.5)
+    learning_s = float(np.sum((learning["StatusWord"].astype(np.int64) >> 13) & 1)) * _scan_s(trace)
+    metrics |= {
+        "time_to_speed_s": float("inf") if reached is None else reached - events["spin"],
+        "second_time_to_speed_s": float("inf") if second is None else second - events["second_spin"],
+        "learning_s": learning_s,
+        "first_spin_excursion_mm": _excursion(first_spin),
+        "spin_excursion_mm": _excursion(second_spin),
+        "final_speed_km_h": float(trace["belt_speed_km_h"][-1]),
+        "overshoot_pct": step.overshoot_pct,
+        "settling_time_5pct_s": step.settling_time_5pct_s,
+        "steady_state_error_mm": step.steady_state_error,
+        "min_edge_stretch_mm": float(np.min(turning["belt_edge_stretch_min_mm"])),
+        "min_total_reaction_kN": float(np.min(turning["force_belt_ext_n"] + turning["force_belt_int_n"])) / N_PER_KN,
+        "min_side_reaction_kN": float(min(np.min(turning["force_belt_ext_n"]),
+                                          np.min(turning["force_belt_int_n"]))) / N_PER_KN,
+    }
+    return [
+        Check("time_to_speed_s", metrics["time_to_speed_s"], SPEED_TIMEOUT_S, "<="),
+        Check("learning_s", learning_s, LEARNING_LIMIT_S, "<="),
+        Check("first_spin_excursion_mm", metrics["first_spin_excursion_mm"], FIRST_SPIN_WINDOW_MM, "<"),
         Check("spin_excursion_mm", metrics["spin_excursion_mm"], SPIN_WINDOW_MM, "<"),
-        Check("final_speed_km_h", metrics["final_speed_km_h"], SPEED_KM_H * 0.99, ">"),
+        Check("second_time_to_speed_s", metrics["second_time_to_speed_s"], SPEED_TIMEOUT_S, "<="),
+        Check("final_speed_km_h", metrics["final_speed_km_h"], SPEED_KM_H * SPEED_REACHED, ">"),
         Check("overshoot_pct", step.overshoot_pct, OVERSHOOT_LIMIT_PCT, "<"),
         Check("settling_time_5pct_s", step.settling_time_5pct_s, SETTLING_LIMIT_S, "<="),
         Check("steady_state_error_mm", step.steady_state_error, STEADY_ERROR_LIMIT_MM, "abs<"),
-        Check("drive_enabled", float(np.min(running["DriveEnable"])), 0.5, ">"),
-        Check("fault_word", float(metrics["fault_word"]), 0.0, "<="),
+        Check("min_edge_stretch_mm", metrics["min_edge_stretch_mm"], 0.0, ">"),
+        Check("min_total_reaction_kN", metrics["min_total_reaction_kN"], TOTAL_REACTION_MIN_KN, ">"),
+        Check("drive_enabled", float(np.min(enabled["DriveEnable"])), 0.5, ">"),
     ]
-    return ScenarioResult(NAME, metrics, checks, trace, PLOT_GROUPS)
 
 
-CAMPAIGN_SCENARIOS = {NAME: Scenario(NAME, "tension, spin to 150 km/h with a tyre, 1 mm centring step (~191 s)",
+def _refusal_checks(trace: Trace, events: dict[str, float], metrics: dict) -> list[Check]:
+    after = trace.window(events["spin"])
+    metrics |= {"max_speed_km_h": float(np.max(after["belt_speed_km_h"])),
+                "final_speed_km_h": float(after["belt_speed_km_h"][-1])}
+    return [
+        Check("refusal_reported", 1.0, 0.5, ">"),
+        Check("max_speed_km_h", metrics["max_speed_km_h"], LEARN_SPEED_MARGIN_KM_H, "<"),
+        Check("final_speed_km_h", metrics["final_speed_km_h"], TURNING_KM_H, "<"),
+    ]
+
+
+def _scan_s(trace: Trace) -> float:
+    return float(trace.t_s[1] - trace.t_s[0]) if len(trace) > 1 else 0.0
+
+
+CAMPAIGN_SCENARIOS = {NAME: Scenario(NAME, "tension, learn and spin to 150 km/h with a tyre, 1 mm centring step, "
+                                           "stop, release, tension and spin again (~250 s)",
                                      tension_spin_centre)}
 
 

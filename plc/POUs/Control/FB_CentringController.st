@@ -12,10 +12,17 @@
    ripple, 0.5 Hz at 10 km/h, comes near the loop's crossover while the
    1/n gain grows: at 5 km/h the ripple alone would move dxi_ref by
    +-0.8 mm). It starts above MIN_CENTRING_SPEED_KM_H and freezes again
-   below FREEZE_SPEED_KM_H (hysteresis against speed noise).
+   below FREEZE_SPEED_KM_H (hysteresis against speed noise). With
+   LowSpeedStart (nothing learned: the belt may sit far from its
+   zero-drift point, and below the start it walks unchecked, 3 mm during a
+   spin-up to 10 km/h on an unreachable belt) both speeds are halved: the
+   ripple notch removes the fundamental there, and the harmonics move
+   dxi_ref by about 0.25 mm at 5 km/h, for the short time until the drive
+   holds the learning speed.
    Output: dxi_ref [mm], positive advancing the external actuator,
    limited to [-LimitNegative_mm, +LimitPositive_mm] (the thrust and belt
-   stress budget, FB_MisalignmentBudget) and never beyond
+   stress budget, FB_MisalignmentBudget; a budget shrinking below the
+   present command holds it where it is, Saturated set) and never beyond
    +-Bench.MisalignmentLimit_mm (4 mm, brief 2). Anti-windup by clamping
    the integrator on whichever limit binds.
    The reference goes through the design's first-order filter (at the
@@ -37,11 +44,13 @@ VAR_INPUT
   Speed_rpm : REAL; (* measured roller speed [rpm], signed *)
   LimitPositive_mm : REAL; (* largest admissible dxi_ref [mm], >= 0 *)
   LimitNegative_mm : REAL; (* largest admissible -dxi_ref [mm], >= 0 *)
+  LowSpeedStart : BOOL; (* start (and bound the schedule) at LOW_START_SPEED_KM_H: nothing learned yet *)
 END_VAR
 VAR_OUTPUT
   DxiRef_mm : REAL; (* misalignment command [mm] *)
   Running : BOOL; (* the states are updated this scan *)
   Saturated : BOOL; (* the command sits at a limit *)
+  FilteredReference_mm : REAL; (* the reference through the design's filter: what the loop tracks [mm] *)
 END_VAR
 VAR
   Design : ST_CentringControllerDesign; (* coefficients from ttb design *)
@@ -57,8 +66,10 @@ VAR
   ErrorSum : LREAL; (* ScheduledError + PreviousScheduledError [mm/rpm] *)
   IntegralNext_mm : LREAL; (* integrator candidate before anti-windup [mm] *)
   Unlimited_mm : LREAL; (* output before the limits [mm] *)
-  Upper_mm : LREAL; (* upper output limit [mm] *)
-  Lower_mm : LREAL; (* lower output limit [mm] *)
+  BudgetUpper_mm : LREAL; (* upper limit of the budget and the 4 mm [mm] *)
+  BudgetLower_mm : LREAL; (* lower limit of the budget and the 4 mm [mm] *)
+  Upper_mm : LREAL; (* upper output limit in force: the budget's, or the present command above it [mm] *)
+  Lower_mm : LREAL; (* lower output limit in force [mm] *)
   Output_mm : LREAL; (* limited output [mm] *)
   BoundedSpeed_rpm : LREAL; (* scheduling speed, |n| bounded from below [rpm] *)
   RpmPerKmH : REAL; (* roller rpm per km/h of belt speed *)
@@ -69,22 +80,34 @@ END_VAR
 VAR CONSTANT
   MIN_CENTRING_SPEED_KM_H : REAL := 10.0; (* belt speed where centring starts, schedule bound [km/h] *)
   FREEZE_SPEED_KM_H : REAL := 9.5; (* belt speed below which centring freezes [km/h] *)
+  LOW_START_SPEED_KM_H : REAL := 5.0; (* the same with LowSpeedStart [km/h] *)
+  LOW_FREEZE_SPEED_KM_H : REAL := 4.75; (* the same with LowSpeedStart [km/h] *)
   KM_H_PER_M_S : REAL := 3.6; (* unit conversion *)
   SECONDS_PER_MIN : REAL := 60.0; (* unit conversion *)
   PI : REAL := 3.14159265; (* roller circumference per diameter *)
 END_VAR
 
 RpmPerKmH := SECONDS_PER_MIN / (KM_H_PER_M_S * PI * Bench.RollerDiameter_m);
-StartSpeed_rpm := MIN_CENTRING_SPEED_KM_H * RpmPerKmH;
-FreezeSpeed_rpm := FREEZE_SPEED_KM_H * RpmPerKmH;
+IF LowSpeedStart THEN
+  StartSpeed_rpm := LOW_START_SPEED_KM_H * RpmPerKmH;
+  FreezeSpeed_rpm := LOW_FREEZE_SPEED_KM_H * RpmPerKmH;
+ELSE
+  StartSpeed_rpm := MIN_CENTRING_SPEED_KM_H * RpmPerKmH;
+  FreezeSpeed_rpm := FREEZE_SPEED_KM_H * RpmPerKmH;
+END_IF;
 IF ABS(Speed_rpm) >= StartSpeed_rpm THEN
   FastEnough := TRUE;
 ELSIF ABS(Speed_rpm) < FreezeSpeed_rpm THEN
   FastEnough := FALSE;
 END_IF;
 
-Upper_mm := REAL_TO_LREAL(MIN(MAX(LimitPositive_mm, 0.0), Bench.MisalignmentLimit_mm));
-Lower_mm := -REAL_TO_LREAL(MIN(MAX(LimitNegative_mm, 0.0), Bench.MisalignmentLimit_mm));
+BudgetUpper_mm := REAL_TO_LREAL(MIN(MAX(LimitPositive_mm, 0.0), Bench.MisalignmentLimit_mm));
+BudgetLower_mm := -REAL_TO_LREAL(MIN(MAX(LimitNegative_mm, 0.0), Bench.MisalignmentLimit_mm));
+(* a budget that shrinks below the present command stops it from growing but does not pull it
+   back: at speed a smaller misalignment steers the belt off (11.6 mm/s per mm at 150 km/h); the
+   over-force trip and its relief protect the thrust, and Saturated tells the speed limit *)
+Upper_mm := MAX(BudgetUpper_mm, MIN(Output_mm, REAL_TO_LREAL(Bench.MisalignmentLimit_mm)));
+Lower_mm := MIN(BudgetLower_mm, MAX(Output_mm, -REAL_TO_LREAL(Bench.MisalignmentLimit_mm)));
 
 IF NOT Enable OR Preset OR NOT FilterStarted THEN
   FilterStarted := TRUE;
@@ -139,12 +162,13 @@ ELSE
   Output_mm := Unlimited_mm;
 END_IF;
 
-(* the limits bind also on a held or preset output: the budget may shrink *)
-Saturated := (Output_mm > Upper_mm) OR (Output_mm < Lower_mm);
+(* the limits bind also on a held or preset output *)
+Saturated := (Output_mm > BudgetUpper_mm) OR (Output_mm < BudgetLower_mm);
 IF Output_mm > Upper_mm THEN
   Output_mm := Upper_mm;
 ELSIF Output_mm < Lower_mm THEN
   Output_mm := Lower_mm;
 END_IF;
 DxiRef_mm := LREAL_TO_REAL(Output_mm);
+FilteredReference_mm := LREAL_TO_REAL(RefFiltered_mm);
 END_FUNCTION_BLOCK

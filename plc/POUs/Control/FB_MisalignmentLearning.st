@@ -24,7 +24,7 @@ VAR_INPUT
   Forget : BOOL; (* the belt was changed: forget what was learned *)
   Saturated : BOOL; (* the centring command sits at a limit *)
   Speed_rpm : REAL; (* roller speed [rpm], signed *)
-  BeltReference_mm : REAL; (* belt lateral reference [mm] *)
+  BeltReference_mm : REAL; (* belt lateral reference the centring tracks (its filtered one) [mm] *)
   BeltPosition_mm : REAL; (* belt lateral position, ripple removed [mm] *)
   PositionExt_mm : REAL; (* measured position, external [mm] *)
   PositionInt_mm : REAL; (* measured position, internal [mm] *)

@@ -10,7 +10,9 @@
        the belt is back within RELEASE_ERROR_MM and the command inside its
        limits;
      - the belt more than REFUSE_ERROR_MM off with the command at its
-       budget, or a learned zero-drift point outside the budget: the belt
+       budget (REFUSE_LEARNING_ERROR_MM while learning: at the learning
+       speed an unreachable belt walks some mm/s, and the drive needs about
+       a second to stop), or a learned zero-drift point outside the budget: the belt
        cannot be held straight; Refused, and the speed is brought to 0.
        The refusal stays until a new tensioning or a belt change (Reset).
    Not tensioned: 0. No trip comes from here: the fault monitor's lateral
@@ -35,13 +37,15 @@ END_VAR
 VAR
   Bench : ST_BenchParameters; (* roller diameter *)
   HeldSpeed_rpm : REAL; (* speed held while Holding [rpm] *)
+  RefuseError_mm : REAL; (* the refusal's error threshold in force [mm] *)
 END_VAR
 VAR CONSTANT
-  LEARN_SPEED_KM_H : REAL := 15.0; (* belt speed while learning: above the centring's 10 km/h [km/h] *)
+  LEARN_SPEED_KM_H : REAL := 12.0; (* belt speed while learning: above the centring's 10 km/h [km/h] *)
   FULL_SPEED_RPM : REAL := 1000.0; (* the drive's set-point range: no limit [rpm] *)
   HOLD_ERROR_MM : REAL := 0.5; (* belt this far off at the budget: hold the speed [mm] *)
   RELEASE_ERROR_MM : REAL := 0.25; (* back this close: release the speed [mm] *)
   REFUSE_ERROR_MM : REAL := 1.0; (* belt this far off at the budget: out of reach [mm] *)
+  REFUSE_LEARNING_ERROR_MM : REAL := 0.5; (* the same while learning [mm] *)
   KM_H_PER_M_S : REAL := 3.6; (* unit conversion *)
   SECONDS_PER_MIN : REAL := 60.0; (* unit conversion *)
   PI : REAL := 3.14159265; (* roller circumference per diameter *)
@@ -51,7 +55,12 @@ IF Reset THEN
   Refused := FALSE;
   Holding := FALSE;
 END_IF;
-IF Tensioned AND (OutOfReach OR (Running AND Saturated AND (ABS(BeltError_mm) > REFUSE_ERROR_MM))) THEN
+IF Learned THEN
+  RefuseError_mm := REFUSE_ERROR_MM;
+ELSE
+  RefuseError_mm := REFUSE_LEARNING_ERROR_MM;
+END_IF;
+IF Tensioned AND (OutOfReach OR (Running AND Saturated AND (ABS(BeltError_mm) > RefuseError_mm))) THEN
   Refused := TRUE;
 END_IF;
 IF NOT Tensioned OR Refused THEN

@@ -173,6 +173,7 @@ VAR
   ForgetLearned : BOOL; (* a belt change accepted this scan *)
   TensionedDifference_mm : REAL; (* stored position difference ext - int of the tension [mm] *)
   NeededDxi_mm : REAL; (* dxi_ref of the learned zero-drift point [mm] *)
+  PresetOutOfReach : BOOL; (* the first spin-up of a tension asks more than the budget *)
   SpeedLimitCounts : REAL; (* speed limit in EL4132 counts before rounding *)
   Status : WORD; (* StatusWord being assembled *)
 END_VAR
@@ -382,23 +383,27 @@ IF (State = STATE_TENSIONED) AND FeedForwardPending AND SpeedValid AND NOT BeltS
   FeedForwardPending := FALSE;
   PresetDxi_mm := NeededDxi_mm;
   CentringPreset := TRUE;
+  (* checked once, as the belt starts to turn: the learned zero-drift point must lie inside the budget *)
+  PresetOutOfReach := ZeroDriftLearned AND ((NeededDxi_mm > Budget.LimitPositive_mm)
+    OR (-NeededDxi_mm > Budget.LimitNegative_mm));
+ELSE
+  PresetOutOfReach := FALSE;
 END_IF;
 Centring(Enable := State = STATE_TENSIONED,
   Hold := NOT (MicrometerInput.Valid AND SpeedValid AND ForcesValid),
   Preset := CentringPreset, PresetValue_mm := PresetDxi_mm,
   Reference_mm := Parameters.CentrePositionValue_mm, Position_mm := Notch.Filtered_mm,
   Speed_rpm := SpeedInput.Value, LimitPositive_mm := Budget.LimitPositive_mm,
-  LimitNegative_mm := Budget.LimitNegative_mm);
+  LimitNegative_mm := Budget.LimitNegative_mm, LowSpeedStart := NOT ZeroDriftLearned);
 Learning(Run := (State = STATE_TENSIONED) AND Centring.Running, Forget := ForgetLearned,
   Saturated := Centring.Saturated, Speed_rpm := SpeedInput.Value,
-  BeltReference_mm := Parameters.CentrePositionValue_mm, BeltPosition_mm := Notch.Filtered_mm,
+  BeltReference_mm := Centring.FilteredReference_mm, BeltPosition_mm := Notch.Filtered_mm,
   PositionExt_mm := PositionExtInput.Value, PositionInt_mm := PositionIntInput.Value,
   ZeroDrift_mm := LearnedZeroDrift_mm, Uncertainty_mm := LearnedUncertainty_mm, Learned := ZeroDriftLearned);
 SpeedLimit(Tensioned := (State = STATE_TENSIONED) AND TensionStored,
   Reset := ForgetLearned OR (State = STATE_TENSIONING), Learned := ZeroDriftLearned,
   Running := Centring.Running, Saturated := Centring.Saturated,
-  OutOfReach := ZeroDriftLearned AND ((NeededDxi_mm > Budget.LimitPositive_mm)
-    OR (-NeededDxi_mm > Budget.LimitNegative_mm)),
+  OutOfReach := PresetOutOfReach,
   BeltError_mm := Learning.ErrorFiltered_mm, Speed_rpm := SpeedInput.Value);
 Logic(DxiRef_mm := Centring.DxiRef_mm, XiMinExt_mm := StoredXiMinExt_mm, XiMinInt_mm := StoredXiMinInt_mm);
 TransferExt(Enable := (State = STATE_TENSIONED) AND NOT Supervisor.Entered, Target_mm := Logic.RefExt_mm,
