@@ -16,7 +16,8 @@ from pathlib import Path
 from sil.plc import PlcLibrary
 from sil.rig import Rig
 from sil.rig.rig import observing_rigs
-from sil.scenarios import SCENARIOS, get_scenario
+from sil.scenarios import SCENARIOS
+from tools.perf.campaign import CAMPAIGN_SCENARIOS, resolve_scenario
 from tools.backends import build_library
 from tools.backends.commands import add_backend_option
 from tools.report import write_report
@@ -42,7 +43,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 def _run(args: argparse.Namespace) -> int:
     if args.list or not args.scenario:
         return _list(args)
-    scenario = get_scenario(args.scenario)
+    scenario = resolve_scenario(args.scenario)
     started = time.perf_counter()
     built = build_library(args.backend)
     plc = PlcLibrary(built.path, built.layout) if args.transport == "inproc" else _open_transport(args.transport, built)
@@ -96,7 +97,8 @@ def _open_transport(name: str, built):
 
 
 def _list(args: argparse.Namespace) -> int:
-    entries = [{"name": s.name, "description": s.description} for s in SCENARIOS.values()]
+    campaign = [s for name, s in CAMPAIGN_SCENARIOS.items() if name not in SCENARIOS]
+    entries = [{"name": s.name, "description": s.description} for s in (*SCENARIOS.values(), *campaign)]
     if args.json:
         write_json(entries, args.json)
     else:

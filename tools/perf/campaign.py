@@ -35,15 +35,19 @@ counts such runs apart. The tyre load and slip come from the active variation
 """
 from __future__ import annotations
 
+from dataclasses import dataclass, replace
+
 import numpy as np
 
 from sil.metrics import step_metrics
 from sil.plc import PlcLibrary
 from sil.rig import Rig
 from sil.scenarios import SCENARIOS, Check, Scenario, ScenarioResult, get_scenario
-from sil.scenarios.bench import (BELT_CENTRE_MM, N_PER_KN, PRELOAD_KN, STATE_CODES, TENSIONING_TIMEOUT_S, bench_rig,
-                                 has_status, km_h_to_rpm, run_until_output, spin, tension, window_mean)
-from sil.scenarios.variation import current_variation
+from sil.plant import build_plant
+from sil.scenarios.bench import (BELT_CENTRE_MM, N_PER_KN, PRELOAD_KN, STATE_CODES, TENSIONING_TIMEOUT_S,
+                                 bench_plant_params, bench_rig, has_status, km_h_to_rpm, run_until_output, spin,
+                                 tension, window_mean)
+from sil.scenarios.variation import Variation, current_variation, merge_overrides, varied
 from sil.trace import Trace
 
 NAME = "tension-spin-centre"
@@ -150,7 +154,7 @@ def _refused(trace: Trace) -> bool:
     return bool(len(words)) and has_status(int(np.bitwise_or.reduce(words)), "OUT_OF_REACH")
 
 
-def _stop_release_tension(rig: Rig, events: dict[str, float]) -> None:
+def _stop_release_tension(rig: Rig, events: dict[str, float], tension_again: bool = True) -> None:
     """Belt stopped, tension released, tensioned again (the learned misalignment is kept)."""
     rig.set_plant_input("roller_speed_ref_rpm", 0.0)
     run_until_output(rig, "RollerSpeed_rpm", lambda v: abs(v) < 1.0, STOP_TIMEOUT_S)
@@ -161,8 +165,9 @@ def _stop_release_tension(rig: Rig, events: dict[str, float]) -> None:
     rig.set_input("HmiRelease", False)
     run_until_output(rig, "StateCode", lambda v: v == STATE_CODES["READY"], RELEASE_TIMEOUT_S)
     events["retension"] = rig.time_s
-    tension(rig, TENSIONING_TIMEOUT_S)
-    rig.run(HOLD_S)
+    if tension_again:
+        tension(rig, TENSIONING_TIMEOUT_S)
+        rig.run(HOLD_S)
 
 
 def _common(trace: Trace, events: dict[str, float], duration: float | None, done_at: float) -> tuple[dict, list]:
@@ -259,9 +264,97 @@ def _scan_s(trace: Trace) -> float:
     return float(trace.t_s[1] - trace.t_s[0]) if len(trace) > 1 else 0.0
 
 
+@dataclass(frozen=True)
+class Corner:
+    """A corner of the uncertainty set (docs/uncertainty.md) as a named scenario."""
+
+    name: str
+    what: str
+    plant: dict
+
+
+STIFF, SOFT = 1.2 * 55.0e6, 0.5 * 55.0e6  # belt.stiffness_n_per_m at the set's ends
+CORNERS = (
+    Corner("corner-low-supply", "115 bar with the largest misalignment (1.9 mm) and the stiffest belt",
+           {"supply": {"supply_pressure_bar": 115.0},
+            "belt": {"structural_misalignment_mm": 1.9, "stiffness_n_per_m": STIFF}}),
+    Corner("corner-frame-contact", "the drift law from the travels past contact, misalignment 1.0 mm at 160 bar",
+           {"supply": {"supply_pressure_bar": 160.0}, "belt": {"drift_frame": "contact",
+                                                              "structural_misalignment_mm": 1.0}}),
+    Corner("corner-frame-raw", "the drift law from the raw positions: zero drift out of reach, a refusal",
+           {"belt": {"drift_frame": "raw", "structural_misalignment_mm": 1.9}}),
+    Corner("corner-soft-belt", "the softest belt (0.5 x stiffness: its tension builds slowest) at 1.9 mm",
+           {"belt": {"stiffness_n_per_m": SOFT, "structural_misalignment_mm": 1.9}}),
+    Corner("corner-stiff-belt", "the stiffest belt (1.2 x) at 1.0 mm and 115 bar",
+           {"supply": {"supply_pressure_bar": 115.0},
+            "belt": {"stiffness_n_per_m": STIFF, "structural_misalignment_mm": 1.0}}),
+)
+
+
+def corner_scenario(corner: Corner):
+    def play(plc: PlcLibrary) -> ScenarioResult:
+        with varied(Variation(plant=merge_overrides(current_variation().plant, corner.plant),
+                              seed=current_variation().seed, tyre_load_n=current_variation().tyre_load_n,
+                              tyre_slip_deg=current_variation().tyre_slip_deg)):
+            result = tension_spin_centre(plc)
+        return replace(result, scenario=corner.name)
+    return play
+
+
+def belt_change(plc: PlcLibrary) -> ScenarioResult:
+    """A belt learned, then changed for one whose zero drift sits 0.45 mm further (1.9 mm): the
+    operator declares it, and the first spin-up of the new belt learns anew (nothing carried over)."""
+    with varied(Variation(plant=merge_overrides(current_variation().plant, {"belt": {"structural_misalignment_mm":
+                                                                                     1.45}}))):
+        rig = bench_rig(plc)
+    rig.run_until(START_AT_S)
+    tension(rig, TENSIONING_TIMEOUT_S)
+    rig.run(HOLD_S)
+    _spin_up(rig)
+    rig.run(SETTLE_S)
+    old_learned = rig.output("ZeroDriftDifference_mm")
+    events = {"stop": rig.time_s}
+    _stop_release_tension(rig, events, tension_again=False)
+    belt = bench_plant_params({"belt": {"structural_misalignment_mm": 1.9}}).belt
+    rig.p[:] = build_plant(bench_plant_params({"belt": {"structural_misalignment_mm": 1.9}})).params
+    rig.set_input("HmiBeltChanged", True)
+    rig.run(REQUEST_PULSE_S)
+    rig.set_input("HmiBeltChanged", False)
+    forgotten = rig.output("MisalignmentLearned") < 0.5
+    tension(rig, TENSIONING_TIMEOUT_S)
+    rig.run(HOLD_S)
+    events["spin"] = rig.time_s
+    reached = _spin_up(rig)
+    rig.run(SETTLE_S)
+    trace = rig.trace
+    first_spin = trace.window(events["spin"])
+    learning = first_spin.rows(first_spin["DriveEnable"] > 0.5)
+    learning_s = float(np.sum((learning["StatusWord"].astype(np.int64) >> 13) & 1)) * _scan_s(trace)
+    shift = rig.output("ZeroDriftDifference_mm") - old_learned
+    metrics = {"old_zero_drift_mm": old_learned, "new_zero_drift_mm": rig.output("ZeroDriftDifference_mm"),
+               "zero_drift_shift_mm": shift, "learning_s": learning_s, "first_spin_excursion_mm": _excursion(first_spin),
+               "time_to_speed_s": float("inf") if reached is None else reached - events["spin"],
+               "fault_word": int(np.bitwise_or.reduce(trace["FaultWord"].astype(np.int64))),
+               "contact_difference_mm": belt.contact_ext_mm - belt.contact_int_mm}
+    checks = [
+        Check("forgotten_on_belt_change", float(forgotten), 0.5, ">"),
+        Check("relearned", rig.output("MisalignmentLearned"), 0.5, ">"),
+        Check("learned_shift_error_mm", shift - 0.45, 0.05, "abs<"),
+        Check("learning_s", learning_s, LEARNING_LIMIT_S, "<="),
+        Check("first_spin_excursion_mm", metrics["first_spin_excursion_mm"], FIRST_SPIN_WINDOW_MM, "<"),
+        Check("time_to_speed_s", metrics["time_to_speed_s"], SPEED_TIMEOUT_S, "<="),
+        Check("fault_word", float(metrics["fault_word"]), 0.0, "<="),
+    ]
+    return ScenarioResult("corner-belt-change", metrics, checks, trace, PLOT_GROUPS)
+
+
 CAMPAIGN_SCENARIOS = {NAME: Scenario(NAME, "tension, learn and spin to 150 km/h with a tyre, 1 mm centring step, "
                                            "stop, release, tension and spin again (~250 s)",
-                                     tension_spin_centre)}
+                                     tension_spin_centre),
+                      **{c.name: Scenario(c.name, f"tension-spin-centre at a corner of the uncertainty set: {c.what}",
+                                          corner_scenario(c)) for c in CORNERS},
+                      "corner-belt-change": Scenario("corner-belt-change", "a new belt declared: what was learned is "
+                                                     "forgotten, the first spin-up learns anew", belt_change)}
 
 
 def resolve_scenario(name: str) -> Scenario:

@@ -174,6 +174,7 @@ VAR
   TensionedDifference_mm : REAL; (* stored position difference ext - int of the tension [mm] *)
   NeededDxi_mm : REAL; (* dxi_ref of the learned zero-drift point [mm] *)
   PresetOutOfReach : BOOL; (* the first spin-up of a tension asks more than the budget *)
+  TurningTime_s : REAL; (* how long the roller has been off standstill [s] *)
   SpeedLimitCounts : REAL; (* speed limit in EL4132 counts before rounding *)
   Status : WORD; (* StatusWord being assembled *)
 END_VAR
@@ -205,6 +206,7 @@ VAR CONSTANT
   RESUME_TOLERANCE_MM : REAL := 0.5; (* restart: positions this close to the stored ones resume [mm] *)
   DRIVE_RPM_PER_COUNT : REAL := 0.030518509; (* speed limit output: 1000 rpm / 32767 counts = +10 V [rpm/count] *)
   DRIVE_LIMIT_MAX_COUNTS : REAL := 32767.0; (* +10 V [counts] *)
+  TURNING_CONFIRM_S : REAL := 0.1; (* off standstill this long: the belt turns (speed noise is white) [s] *)
   STATUS_RELEASE_REFUSED : WORD := 16#0200; (* a release request was refused *)
   STATUS_MANUAL_REFUSED : WORD := 16#0400; (* manual mode selected but not allowed *)
   STATUS_GRIP_LOW : WORD := 16#0800; (* not enough thrust for the tyre: drive inhibited *)
@@ -379,7 +381,14 @@ END_IF;
    bench's own zero-drift point, else the source's figure (and the speed is held
    low until it is learned) *)
 CentringPreset := (State = STATE_TENSIONED) AND Supervisor.Entered;
-IF (State = STATE_TENSIONED) AND FeedForwardPending AND SpeedValid AND NOT BeltStopped THEN
+(* the belt turns when the speed has left standstill for TURNING_CONFIRM_S: one noisy sample above
+   the standstill level must not tilt a roller that stands still *)
+IF SpeedValid AND NOT BeltStopped THEN
+  TurningTime_s := MIN(TurningTime_s + Bench.TaskPeriod_s, TURNING_CONFIRM_S);
+ELSE
+  TurningTime_s := 0.0;
+END_IF;
+IF (State = STATE_TENSIONED) AND FeedForwardPending AND (TurningTime_s >= TURNING_CONFIRM_S) THEN
   FeedForwardPending := FALSE;
   PresetDxi_mm := NeededDxi_mm;
   CentringPreset := TRUE;

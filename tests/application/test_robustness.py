@@ -1,0 +1,77 @@
+"""The application over the bench's uncertainty (docs/uncertainty.md): the corners of the set as
+named scenarios, the learned zero-drift misalignment (its value, and that it survives a power
+cycle on every transport the rig offers), and a CI-sized sweep over the whole set."""
+from __future__ import annotations
+
+import pytest
+
+from sil.plant import PlantParams
+from sil.scenarios.bench import bench_rig, km_h_to_rpm, spin, tension
+from tools.backends.pipeline import build_library
+from tools.perf.campaign import CAMPAIGN_SCENARIOS, CORNERS, resolve_scenario
+from tools.perf.sweep import SweepPlan, run_sweep, summarise
+from tools.perf.variations import draw_set
+
+LEARNED_TOLERANCE_MM = 0.05  # the centring's steady-error requirement: a learned point this close holds the belt
+CI_SWEEP_RUNS = 16
+SWEEP_SEED = 1
+LEARN_AT_KM_H = 40.0
+
+
+@pytest.mark.parametrize("name", [c.name for c in CORNERS] + ["corner-belt-change"])
+def test_each_corner_of_the_set_passes(app, name):
+    result = resolve_scenario(name).run(app)
+    failed = [c.as_dict() for c in result.checks if not c.passed]
+    assert not failed, f"{name}: {failed}"
+    assert bool(result.metrics.get("refused")) == (name == "corner-frame-raw"), "only the unreachable belt refuses"
+
+
+def test_the_learned_zero_drift_point_is_the_plants(app):
+    """The learned difference ext - int of zero drift is the plant's: contacts' difference plus the
+    structural misalignment (the drift law read past contact)."""
+    result = CAMPAIGN_SCENARIOS["tension-spin-centre"].run(app)
+    belt = PlantParams().belt
+    zero = belt.contact_ext_mm - belt.contact_int_mm + belt.structural_misalignment_mm
+    assert result.metrics["learned_zero_drift_mm"] == pytest.approx(zero, abs=LEARNED_TOLERANCE_MM)
+    assert 0.0 < result.metrics["learned_uncertainty_mm"] < LEARNED_TOLERANCE_MM
+
+
+@pytest.fixture(params=["inproc", "shm"])
+def app_through(request, app, backend):
+    if request.param == "inproc":
+        yield app
+        return
+    from tools.iomap.runtime import open_plc
+
+    with open_plc(request.param, build_library(backend)) as transport:
+        yield transport
+
+
+def test_what_was_learned_survives_a_power_cycle(app_through):
+    rig = bench_rig(app_through)
+    rig.run(0.5)
+    tension(rig)
+    spin(rig, km_h_to_rpm(LEARN_AT_KM_H), 8.0)
+    rig.run(15.0)
+    assert rig.output("MisalignmentLearned") > 0.5
+    learned = rig.output("ZeroDriftDifference_mm"), rig.output("ZeroDriftUncertainty_mm")
+    rig.set_plant_input("roller_speed_ref_rpm", 0.0)
+    rig.run(5.0)
+    rig.restart_plc(warm=True)
+    rig.run(1.0)
+    assert rig.output("MisalignmentLearned") > 0.5
+    assert (rig.output("ZeroDriftDifference_mm"), rig.output("ZeroDriftUncertainty_mm")) == learned
+    rig.restart_plc(warm=False)  # a cold start (new program) forgets it
+    rig.run(1.0)
+    assert rig.output("MisalignmentLearned") < 0.5
+
+
+def test_a_ci_sized_sweep_over_the_uncertainty_set_passes(backend):
+    samples = draw_set("bench-uncertainty", CI_SWEEP_RUNS, seed=SWEEP_SEED)
+    plan = SweepPlan(scenario="tension-spin-centre", backend=backend, samples=samples,
+                     seeds=[SWEEP_SEED + i for i in range(CI_SWEEP_RUNS)], method="monte-carlo", workers=2)
+    records, wall_s = run_sweep(plan)
+    summary = summarise(plan, records, wall_s)
+    assert summary["failed"] == 0, summary["failing_runs"]
+    assert summary["passed"] + summary["refused"] == CI_SWEEP_RUNS
+    assert not summary["trips_by_fault_bit"], summary["trips_by_fault_bit"]
