@@ -7,13 +7,12 @@ linear prediction of `ttb design`, steady error (mean of the last 10 s)
 under 0.05 mm, all on the belt's true lateral position; the same figures
 on the micrometer's reading (averaged over one belt revolution, which
 removes its ripple) are reported beside them.
-The step goes towards the internal side (13 -> 12 mm): holding the belt
-straight already takes the external cylinder to about 66 kN (1.45 mm of
-structural misalignment, brief 3.5), so a step the other way drives it
-into its thrust budget at the lower speeds, where the loop then waits on
-the anti-windup (that case is run as centering-step-up).
-The settle time lets the loop's slow closed-loop mode (the controller's
-zero at 0.02 rad/s, time constant about 48 s) forget the spin-up.
+The step goes towards the internal side (13 -> 12 mm), as it did when
+holding the belt straight took the external cylinder to about 66 kN and a
+step the other way ran into its thrust budget; with both pistons sharing
+dxi_ref either way fits (centering-step-up runs the other way at 150 km/h).
+The settle time is long beside the loop's (it settles within about 5 s): the
+scenario keeps the step after minutes at speed, as the bench would run it.
 """
 from __future__ import annotations
 

@@ -10,14 +10,16 @@ sections 2 and 4, the application's): the result's table lists them with
 measured value, limit and pass/fail, the metrics carry the phase times
 and figures, the report's plots show the run.
 
-The simulated run is 280 s (wall: a few seconds, plus the first run's
-compilation). The settle before the first step (SETTLE_S, 120 s at speed
-and the tyre's 12 s) is shorter than centering-step's 300 s: the centring
-loop's slow mode (about 48 s) has not quite died out, so the steps are
-judged against the brief's requirements (overshoot < 5 %, 5 % settling
-within 30 s, steady error under 0.05 mm), not against `ttb design`'s
-prediction. Over seeds 1..5 the first step's overshoot is 2.1..4.3 %
-(after 60 s of settling it would be 0..5.2 %).
+The simulated run is about 290 s (wall: a few seconds, plus the first run's
+compilation). The PLC starts with nothing learned: the drive is held at the
+learning speed until the zero-drift misalignment is learned (docs/application.md),
+so the first spin-up is judged against +-1.5 mm and must reach 150 km/h within
+90 s of the request. Two minutes at speed (SETTLE_S) and the tyre's 12 s come
+before the steps, which are judged against the requirements (overshoot < 5 %,
+5 % settling within 30 s, steady error under 0.05 mm). A bench whose zero drift
+lies out of reach (the application refuses to go faster, StatusWord bit 15) is
+judged by what a refusal must do: no fault, the belt stopped near the learning
+speed; the tyre and the steps are skipped, the release is not.
 The returned trace is decimated to 10 ms (the report's CSV and plots);
 the checks are computed on the full 1 ms trace.
 """
@@ -32,14 +34,14 @@ from sil.metrics import step_metrics
 from sil.plc import PlcLibrary
 from sil.rig import Rig
 from sil.scenarios.base import Check, Scenario, ScenarioResult
-from sil.scenarios.bench import (BELT_CENTRE_MM, N_PER_KN, PRELOAD_KN, STATE_CODES, bench_rig, km_h_to_rpm,
-                                 run_until_output, spin, tension)
+from sil.scenarios.bench import (BELT_CENTRE_MM, N_PER_KN, PRELOAD_KN, STATE_CODES, bench_rig, has_status,
+                                 km_h_to_rpm, run_until_output, spin, tension)
 from sil.scenarios.protocol import BELT_SLACK, Setting, stated
 from sil.trace import Trace
 
 SPEED_KM_H = 150.0  # brief 1
 SPIN_UP_S = 30.0
-SETTLE_S = 120.0  # the centring's slow mode (about 48 s) mostly gone before the first step
+SETTLE_S = 120.0  # two minutes at speed before the tyre
 TYRE_FZ_N = 10000.0  # brief 1: up to 10 kN on this bench
 TYRE_SLIP_DEG = 2.0
 TYRE_MU_X, TYRE_MU_Y = 0.015, 0.3  # rolling resistance; lateral force 3 kN at 2 deg (assumed tyre)
@@ -54,7 +56,13 @@ RELEASE_TIMEOUT_S = 30.0
 REQUEST_PULSE_S = 0.2
 # requirements
 FORCE_TOLERANCE = 0.05  # tension: 40 kN +- 5 % each (brief 4.2)
-SPIN_WINDOW_MM = 1.0  # the belt stays within +-1 mm of centre while spinning up
+SPIN_WINDOW_MM = 1.5  # the first spin-up with nothing learned stays within +-1.5 mm of centre
+SPEED_TIMEOUT_S = 90.0  # 150 km/h within 90 s of the request, learning included
+LEARNING_LIMIT_S = 60.0  # of which at most 60 s held at the learning speed
+STRESS_LIMIT_MPA = 430.0  # proof stress 440 MPa less ST_BenchParameters.StressMargin_MPa
+TOTAL_REACTION_MIN_KN = 0.9 * 2.0 * PRELOAD_KN  # the grip rests on the total (docs/application.md)
+TURNING_KM_H = 1.0
+LEARN_SPEED_MARGIN_KM_H = 13.5  # FB_DriveSpeedLimit's 12 km/h plus the drive's overshoot
 OVERSHOOT_LIMIT_PCT = 5.0  # brief 4, centring
 SETTLING_LIMIT_S = 30.0  # brief 4: about 20 s, slow on purpose; the application's 30 s
 STEADY_ERROR_LIMIT_MM = 0.05
@@ -95,19 +103,26 @@ def mission(plc: PlcLibrary, seed: int = 1, progress: Callable[[str], None] = st
     rig.run(1.0)
     phase("spin_up", f"spin-up to {SPEED_KM_H:g} km/h")
     spin(rig, km_h_to_rpm(SPEED_KM_H), SPIN_UP_S)
+    reached = run_until_output(rig, "RollerSpeed_rpm", lambda v: v >= SPEED_REACHED * km_h_to_rpm(SPEED_KM_H),
+                               events["spin_up"] + SPEED_TIMEOUT_S - rig.time_s)
     events["at_speed"] = rig.time_s
-    rig.run(SETTLE_S)
-    phase("tyre_on", f"tyre load {TYRE_FZ_N / N_PER_KN:g} kN at {TYRE_SLIP_DEG:g} deg")
-    _tyre(rig, TYRE_FZ_N)
-    rig.run(TYRE_SETTLE_S)
-    reference = BELT_CENTRE_MM
+    refused = _refused(rig.trace.window(events["spin_up"]))
     steps = []
-    for number, step_mm in enumerate(STEPS_MM, start=1):
-        phase(f"step_{number}", f"centring step {reference:g} -> {reference + step_mm:g} mm")
-        steps.append((rig.time_s, reference, reference + step_mm))
-        reference += step_mm
-        rig.set_input("HmiCentrePosition_mm", reference)
-        rig.run(STEP_OBSERVE_S)
+    if refused:
+        progress("the belt cannot be held straight: the application refused to go faster")
+        events["tyre_on"] = rig.time_s
+    else:
+        rig.run(SETTLE_S)
+        phase("tyre_on", f"tyre load {TYRE_FZ_N / N_PER_KN:g} kN at {TYRE_SLIP_DEG:g} deg")
+        _tyre(rig, TYRE_FZ_N)
+        rig.run(TYRE_SETTLE_S)
+        reference = BELT_CENTRE_MM
+        for number, step_mm in enumerate(STEPS_MM, start=1):
+            phase(f"step_{number}", f"centring step {reference:g} -> {reference + step_mm:g} mm")
+            steps.append((rig.time_s, reference, reference + step_mm))
+            reference += step_mm
+            rig.set_input("HmiCentrePosition_mm", reference)
+            rig.run(STEP_OBSERVE_S)
     phase("stop", "tyre off, stop")
     _tyre(rig, 0.0)
     rig.set_plant_input("roller_speed_ref_rpm", 0.0)
@@ -121,7 +136,7 @@ def mission(plc: PlcLibrary, seed: int = 1, progress: Callable[[str], None] = st
     rig.run(1.0)
     events["end"] = rig.time_s
     trace = rig.trace
-    metrics, checks = _judge(trace, events, steps, tension_s, stopped, released)
+    metrics, checks = _judge(trace, events, steps, tension_s, stopped, released, reached, refused)
     result = ScenarioResult("mission", metrics, checks, _decimated(trace), PLOT_GROUPS)
     setting = Setting("demo mission", f"{BELT_SLACK} -> tensioned, {PRELOAD_KN:g} kN per actuator -> slack",
                       "both pistons at their retracted stops (power-up), PLC disabled", seed)
@@ -143,8 +158,14 @@ def _tyre(rig: Rig, fz_n: float) -> None:
         rig.run(TYRE_RAMP_S / steps)
 
 
+def _refused(trace: Trace) -> bool:
+    words = trace["StatusWord"].astype(np.int64)
+    return bool(len(words)) and has_status(int(np.bitwise_or.reduce(words)), "OUT_OF_REACH")
+
+
 def _judge(trace: Trace, events: dict[str, float], steps: list[tuple[float, float, float]],
-           tension_s: float | None, stopped: float | None, released: float | None) -> tuple[dict, list[Check]]:
+           tension_s: float | None, stopped: float | None, released: float | None, reached: float | None,
+           refused: bool) -> tuple[dict, list[Check]]:
     metrics: dict = {f"event_{name}_s": t for name, t in events.items()}
     checks: list[Check] = []
     # tension (brief 4.2)
@@ -156,12 +177,35 @@ def _judge(trace: Trace, events: dict[str, float], steps: list[tuple[float, floa
     checks += [Check("tension_done", float(tension_s is not None), 0.5, ">"),
                Check("tension_force_ext_error_kN", force_ext - PRELOAD_KN, FORCE_TOLERANCE * PRELOAD_KN, "abs<"),
                Check("tension_force_int_error_kN", force_int - PRELOAD_KN, FORCE_TOLERANCE * PRELOAD_KN, "abs<")]
+    # the whole run while the belt turns: stress, edges, total tension, faults
+    turning = trace.rows(trace["belt_speed_km_h"] > TURNING_KM_H)
+    metrics |= {"refused": refused, "fault_word": int(np.bitwise_or.reduce(trace["FaultWord"].astype(np.int64))),
+                "peak_stress_MPa": float(np.max(trace["belt_stress_mpa"])),
+                "min_edge_stretch_mm": float(np.min(turning["belt_edge_stretch_min_mm"])) if len(turning) else 0.0,
+                "min_total_reaction_kN": float(np.min(turning["force_belt_ext_n"] + turning["force_belt_int_n"]))
+                / N_PER_KN if len(turning) else 0.0}
+    checks += [Check("fault_word", float(metrics["fault_word"]), 0.0, "<="),
+               Check("peak_stress_MPa", metrics["peak_stress_MPa"], STRESS_LIMIT_MPA, "<"),
+               Check("min_edge_stretch_mm", metrics["min_edge_stretch_mm"], 0.0, ">"),
+               Check("min_total_reaction_kN", metrics["min_total_reaction_kN"], TOTAL_REACTION_MIN_KN, ">")]
+    if refused:
+        after = trace.window(events["spin_up"])
+        metrics |= {"max_speed_km_h": float(np.max(after["belt_speed_km_h"])),
+                    "max_lateral_excursion_mm": float(np.max(np.abs(after["belt_lateral_mm"] - BELT_CENTRE_MM)))}
+        checks += [Check("max_speed_km_h", metrics["max_speed_km_h"], LEARN_SPEED_MARGIN_KM_H, "<"),
+                   Check("max_lateral_excursion_mm", metrics["max_lateral_excursion_mm"], 4.0, "<")]
+        return metrics, checks + _end_checks(trace, events, stopped, released, metrics)
     # spin-up
     spinning = trace.window(events["spin_up"], events["tyre_on"])
     excursion = float(np.max(np.abs(spinning["belt_lateral_mm"] - BELT_CENTRE_MM)))
     speed = float(np.mean(trace.window(events["tyre_on"] - 1.0, events["tyre_on"])["belt_speed_km_h"]))
-    metrics |= {"spin_up_max_excursion_mm": excursion, "speed_km_h": speed}
+    enabled = spinning.rows(spinning["DriveEnable"] > 0.5)
+    learning_s = float(np.sum((enabled["StatusWord"].astype(np.int64) >> 13) & 1)) * float(trace.t_s[1] - trace.t_s[0])
+    metrics |= {"spin_up_max_excursion_mm": excursion, "speed_km_h": speed, "learning_s": learning_s,
+                "time_to_speed_s": float("inf") if reached is None else reached - events["spin_up"]}
     checks += [Check("spin_up_max_excursion_mm", excursion, SPIN_WINDOW_MM, "<"),
+               Check("time_to_speed_s", metrics["time_to_speed_s"], SPEED_TIMEOUT_S, "<="),
+               Check("learning_s", learning_s, LEARNING_LIMIT_S, "<="),
                Check("speed_km_h", speed, SPEED_REACHED * SPEED_KM_H, ">")]
     # tyre load
     loaded = trace.window(events["tyre_on"], events["stop"])
@@ -174,23 +218,25 @@ def _judge(trace: Trace, events: dict[str, float], steps: list[tuple[float, floa
     # centring steps (brief 4)
     for number, (t_step, initial, target) in enumerate(steps, start=1):
         checks += _step_checks(trace, number, t_step, initial, target, metrics)
-    # running: drive enabled, no fault, the belt inside its window
+    # running: drive enabled, the belt inside its window
     running = trace.window(events["at_speed"], events["stop"])
-    metrics |= {"fault_word": int(np.max(trace["FaultWord"])),
-                "max_lateral_excursion_running_mm": float(np.max(np.abs(running["belt_lateral_mm"] - BELT_CENTRE_MM)))}
-    checks += [Check("drive_enabled_while_running", float(np.min(running["DriveEnable"])), 0.5, ">"),
-               Check("fault_word", float(metrics["fault_word"]), 0.0, "<=")]
-    # stop and release
+    metrics |= {"max_lateral_excursion_running_mm": float(np.max(np.abs(running["belt_lateral_mm"] - BELT_CENTRE_MM)))}
+    checks += [Check("drive_enabled_while_running", float(np.min(running["DriveEnable"])), 0.5, ">")]
+    return metrics, checks + _end_checks(trace, events, stopped, released, metrics)
+
+
+def _end_checks(trace: Trace, events: dict[str, float], stopped: float | None, released: float | None,
+                metrics: dict) -> list[Check]:
+    """Stop and release."""
     end = trace.window(events["end"] - 0.5)
     slack = float(max(np.max(end["force_belt_ext_n"]), np.max(end["force_belt_int_n"]))) / N_PER_KN
     metrics |= {"stop_duration_s": float("inf") if stopped is None else stopped - events["stop"],
                 "release_duration_s": float("inf") if released is None else released - events["release"],
                 "final_force_kN": slack, "final_state": int(end["StateCode"][-1])}
-    checks += [Check("stopped", float(stopped is not None), 0.5, ">"),
-               Check("released", float(released is not None), 0.5, ">"),
-               Check("final_force_kN", slack, SLACK_KN, "<"),
-               Check("tension_done_cleared", float(end["TensionDone"][-1]), 0.5, "<")]
-    return metrics, checks
+    return [Check("stopped", float(stopped is not None), 0.5, ">"),
+            Check("released", float(released is not None), 0.5, ">"),
+            Check("final_force_kN", slack, SLACK_KN, "<"),
+            Check("tension_done_cleared", float(end["TensionDone"][-1]), 0.5, "<")]
 
 
 def _step_checks(trace: Trace, number: int, t_step: float, initial: float, target: float,
