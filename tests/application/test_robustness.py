@@ -36,8 +36,9 @@ def test_the_learned_zero_drift_point_is_the_plants(app):
     assert 0.0 < result.metrics["learned_uncertainty_mm"] < LEARNED_TOLERANCE_MM
 
 
-@pytest.fixture(params=["inproc", "shm"])
+@pytest.fixture(params=["inproc", "shm", "can"])
 def app_through(request, app, backend):
+    """The application in process, through the soft-PLC over shared memory, and over CAN."""
     if request.param == "inproc":
         yield app
         return
