@@ -84,18 +84,6 @@ def test_stored_positions_are_retained():
         assert re.search(rf"\b{name}\b", block), name
 
 
-@pytest.fixture(params=["inproc", "shm"])
-def app_through(request, app, backend):
-    """The application through each transport the restart test runs on (a soft-PLC process for shm)."""
-    if request.param == "inproc":
-        yield app
-        return
-    from tools.iomap.runtime import open_plc
-
-    with open_plc(request.param, build_library(backend)) as transport:
-        yield transport
-
-
 def test_restart_with_the_belt_tensioned_resumes_without_a_jump(app_through):
     rig = bench_rig(app_through)
     rig.run(0.5)

@@ -7,7 +7,6 @@ import pytest
 
 from sil.plant import PlantParams
 from sil.scenarios.bench import bench_rig, km_h_to_rpm, spin, tension
-from tools.backends.pipeline import build_library
 from tools.perf.campaign import CAMPAIGN_SCENARIOS, CORNERS, resolve_scenario
 from tools.perf.sweep import SweepPlan, run_sweep, summarise
 from tools.perf.variations import draw_set
@@ -34,18 +33,6 @@ def test_the_learned_zero_drift_point_is_the_plants(app):
     zero = belt.contact_ext_mm - belt.contact_int_mm + belt.structural_misalignment_mm
     assert result.metrics["learned_zero_drift_mm"] == pytest.approx(zero, abs=LEARNED_TOLERANCE_MM)
     assert 0.0 < result.metrics["learned_uncertainty_mm"] < LEARNED_TOLERANCE_MM
-
-
-@pytest.fixture(params=["inproc", "shm", "can"])
-def app_through(request, app, backend):
-    """The application in process, through the soft-PLC over shared memory, and over CAN."""
-    if request.param == "inproc":
-        yield app
-        return
-    from tools.iomap.runtime import open_plc
-
-    with open_plc(request.param, build_library(backend)) as transport:
-        yield transport
 
 
 def test_what_was_learned_survives_a_power_cycle(app_through):

@@ -33,9 +33,9 @@
    function: the hardwired emergency-stop chain (EStopOk) is the safety
    function; the PLC only follows it.
    The minimum-tension positions, TensionDone, the learned zero-drift
-   misalignment and the position loops are RETAIN: after a restart with the belt still tensioned the machine
-   resumes in TENSIONED (HOLD without ENABLE) from the measured positions,
-   without a jump. *)
+   misalignment and the position loops are RETAIN: after a restart with
+   the belt still tensioned the machine resumes in TENSIONED (HOLD
+   without ENABLE) from the measured positions, without a jump. *)
 PROGRAM PRG_Main
 VAR_EXTERNAL
   PosExtRaw : DINT; (* external piston position [0.01 mm] *)
@@ -269,7 +269,8 @@ ELSE
   RequiredThrust_N := Bench.GripFactorDry * Parameters.TyreLoadValue_N;
 END_IF;
 GripOk := ForcesValid AND (ThrustExt.Force_N + ThrustInt.Force_N >= RequiredThrust_N);
-(* the supply estimate needs the valves connected: locked chambers trap their pressures *)
+(* the supply estimate needs the valves connected (the loops' state of the previous scan):
+   locked chambers trap their pressures *)
 Supply(PressureUpExt_bar := PressureUpExtInput.Value, PressureDwExt_bar := PressureDwExtInput.Value,
   PressureUpInt_bar := PressureUpIntInput.Value, PressureDwInt_bar := PressureDwIntInput.Value,
   ExtConnected := ThrustExt.Valid AND LoopOnExt, IntConnected := ThrustInt.Valid AND LoopOnInt);
