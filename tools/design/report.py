@@ -347,7 +347,8 @@ def _metrics_table(lr: LoopResult) -> list[str]:
          f"about {req.settling_time_5pct_target_s:g}"),
         (f"ramp error, peak [mm] at {req.ramp_rate_mm_s:g} mm/s", _fmt(c.ramp_error_peak_mm),
          _fmt(d.ramp_error_peak_mm), ""),
-        ("ramp error at the horizon [mm]", _fmt(c.ramp_error_final_mm), _fmt(d.ramp_error_final_mm), "0 (type 2)"),
+        ("ramp error at the horizon [mm]", _fmt(c.ramp_error_final_mm), _fmt(d.ramp_error_final_mm),
+         _ramp_expectation(lr.loop)),
         ("slowest closed-loop time constant [s]", _fmt(c.slowest_closed_loop_time_constant_s),
          _fmt(d.slowest_closed_loop_time_constant_s), ""),
     ]
@@ -407,14 +408,24 @@ def _ripple_table(result: DesignResult) -> list[str]:
     return lines
 
 
+def _ramp_expectation(loop) -> str:
+    """A type-2 loop follows a ramp with no error; a reference filter c / (s + c) lags it by rate / c."""
+    reference = loop.design.reference_filter
+    if reference is None:
+        return "0 (type 2)"
+    (corner,) = -reference.poles_rad_s.real
+    return f"{loop.requirements.ramp_rate_mm_s / corner:g} (type 2 behind the reference filter: rate / c)"
+
+
 def report_markdown(result: DesignResult) -> str:
     p, c = result.position, result.centering
     ripple = result.ripple.summary()
     lines = [
         "# Controller design report (`ttb design`)",
         "",
-        "Generated from the models in tools/design/models.py (the brief's section 4). Continuous figures use",
-        "the brief's controllers; discrete figures use the realization the ST runs (coefficients as stored),",
+        "Generated from the models in tools/design/models.py (the brief's section 4; the centring controller",
+        "is the application's, docs/design.md). Continuous figures use the continuous controllers; discrete",
+        "figures use the realization the ST runs (coefficients as stored),",
         "the plant sampled with a zero-order hold at the task period and one sample of computation delay.",
         "Step metrics are against the final value 1 over five slowest closed-loop time constants.",
         "",
@@ -426,6 +437,12 @@ def report_markdown(result: DesignResult) -> str:
             "",
             f"- plant: `{loop.plant.name}(s) = {loop.plant.describe()}`",
             f"- controller: `{loop.design.continuous.name}(s) = {loop.design.continuous.describe()}`",
+        ]
+        if loop.design.reference_filter is not None:
+            reference = loop.design.reference_filter
+            lines.append(f"- reference filter (the step figures go through it): "
+                         f"`{reference.name}(s) = {reference.describe()}`")
+        lines += [
             "",
         ]
         lines += _metrics_table(lr)
