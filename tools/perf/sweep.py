@@ -1,6 +1,6 @@
 """`ttb sweep`: one scenario over a parameter grid or a seeded Monte-Carlo set.
 
-    ttb sweep                                   # tension-spin-centre, 100 Monte-Carlo runs, all cores
+    ttb sweep                                   # tension-spin-centre, 100 runs of bench-uncertainty, all cores
     ttb sweep tension-spin-centre --set bench-uncertainty --runs 200 --seed 1
     ttb sweep tensioning --grid supply_pressure_bar=120,140,160 --grid air_content=0.002,0.008
     ttb sweep --runs 1000 --vary friction_int_n=800:2000 --engine dask --scheduler tcp://host:8786
@@ -53,10 +53,11 @@ from sil.errors import ConfigurationError
 from sil.scenarios.variation import varied
 from tools.perf.campaign import NAME as CAMPAIGN_SCENARIO
 from tools.perf.campaign import resolve_scenario
-from tools.perf.variations import AXES, DEFAULT_MONTE_CARLO_AXES, SETS, axis_set, draw_set, grid, monte_carlo, \
+from tools.perf.variations import AXES, SETS, axis_set, draw_set, grid, monte_carlo, \
     variation_of
 
 DEFAULT_RUNS = 100
+DEFAULT_SET = "bench-uncertainty"  # what `ttb sweep` draws from without --vary or --grid
 DEFAULT_SEED = 1
 ENGINES = ("local", "dask")
 
@@ -513,8 +514,8 @@ def add_sweep_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--grid", action="append", default=[], metavar="AXIS=V1,V2,...",
                         help="a grid axis with its values (repeat for more axes: every combination runs)")
     parser.add_argument("--vary", action="append", default=[], metavar="AXIS[=LOW:HIGH]",
-                        help="a Monte-Carlo axis, with its range or the default one (repeat; default: "
-                             f"{', '.join(DEFAULT_MONTE_CARLO_AXES)})")
+                        help="a Monte-Carlo axis, with its range or the default one (repeat; without --vary "
+                             f"or --grid the set {DEFAULT_SET} is drawn)")
     parser.add_argument("--set", dest="axis_set", metavar="NAME",
                         help=f"draw the Monte-Carlo set from a named uncertainty set ({', '.join(SETS)}); "
                              "--vary adds axes or replaces ranges")
@@ -546,15 +547,14 @@ def plan_from_arguments(args: argparse.Namespace) -> SweepPlan:
     else:
         ranges = dict(_vary_axis(text) for text in args.vary)
         given = {k: v for k, v in ranges.items() if v is not None}
-        if args.axis_set:
-            chosen = axis_set(args.axis_set)
+        if args.axis_set or not ranges:  # the bench's uncertainty set unless axes are named
+            chosen = axis_set(args.axis_set or DEFAULT_SET)
             plan.set_name = chosen.name
             extra = {name: given.get(name, (AXES[name].low, AXES[name].high) if name in AXES else (math.nan,) * 2)
                      for name in ranges}  # --vary with a set: an added axis, or a set axis's range replaced
             plan.samples = draw_set(chosen, args.runs, args.seed, extra)
         else:
-            names = list(ranges) or list(DEFAULT_MONTE_CARLO_AXES)
-            plan.samples = monte_carlo(names, args.runs, args.seed, given)
+            plan.samples = monte_carlo(list(ranges), args.runs, args.seed, given)
         plan.seeds = [args.seed + index for index in range(len(plan.samples))]
     return plan
 

@@ -105,15 +105,15 @@ AXES: dict[str, Axis] = {a.name: a for a in (
          _friction("cylinder_ext")),
     Axis("friction_int_n", "N", 900.0, 1600.0, "dynamic friction, internal piston (static 1.3 x); bench ~1200 N",
          _friction("cylinder_int")),
-    Axis("valve_offset_ext_pct", "%", 1.3, 2.7, "null offset of the external valve; fitted 1.97 %",
-         _field("valve_ext", "offset_pct")),
-    Axis("valve_offset_int_pct", "%", 2.2, 3.6, "null offset of the internal valve; fitted 2.91 %",
-         _field("valve_int", "offset_pct")),
+    Axis("valve_offset_ext_pct", "%", *_around(_BENCH.valve_ext.offset_pct, VALVE_OFFSET_EXT_2SIGMA_PCT),
+         "null offset of the external valve, fitted value +- 2 sigma", _field("valve_ext", "offset_pct")),
+    Axis("valve_offset_int_pct", "%", *_around(_BENCH.valve_int.offset_pct, VALVE_OFFSET_INT_2SIGMA_PCT),
+         "null offset of the internal valve, fitted value +- 2 sigma", _field("valve_int", "offset_pct")),
     Axis("air_content", "-", 0.001, 0.01, "entrained air at 1 bar, brief range 0.1..1 %",
          _field("oil", "air_content")),
-    Axis("misalignment_mm", "mm", 1.25, 1.65, "structural misalignment of the drift law; fitted 1.45 mm",
+    Axis("misalignment_mm", "mm", 1.0, 1.9, "structural misalignment of the drift law; fitted 1.455 mm",
          _field("belt", "structural_misalignment_mm")),
-    Axis("supply_pressure_bar", "bar", 120.0, 160.0, "supply pressure, brief: 120..160 bar plausible",
+    Axis("supply_pressure_bar", "bar", 115.0, 160.0, "supply pressure, brief: assumed 140, uncertain 115..160 bar",
          _field("supply", "supply_pressure_bar")),
     Axis("tyre_load_n", "N", 0.0, 10000.0, "vertical tyre load on the running belt, up to 10 kN",
          variation_field="tyre_load_n"),
@@ -134,9 +134,6 @@ AXES: dict[str, Axis] = {a.name: a for a in (
     Axis("drift_frame", "-", 0.0, 1.0, "frame of the drift law's dxi: 0 contact, 1 raw (belt.drift_frame)",
          _drift_frame, levels=DRIFT_FRAMES),
 )}
-# what `ttb sweep` varies without --vary or --set: the first eight axes, as before the set existed
-DEFAULT_MONTE_CARLO_AXES = ("friction_ext_n", "friction_int_n", "valve_offset_ext_pct", "valve_offset_int_pct",
-                            "air_content", "misalignment_mm", "supply_pressure_bar", "tyre_load_n")
 
 
 # -- named sets ----------------------------------------------------------------------------------------
