@@ -100,7 +100,8 @@ def test_a_global_missing_for_a_var_external_is_found(exported, tmp_path, blark_
      "CycleTime and Priority must be whole numbers"),
     ("TtbBeltControl.plcproj", '<Compile Include="PlcTask.TcTTO">', '<Compile Include="PlcTask2.TcTTO">',
      "lists ['PlcTask2.TcTTO'] that are not there and misses ['PlcTask.TcTTO']"),
-    ("DUTs/ST_BenchParameters.TcDUT", 'ProductVersion="3.1.4024.12"', 'ProductVersion="3.1.4022.18"',
+    ("DUTs/ST_BenchParameters.TcDUT", '<TcPlcObject Version="1.1.0.1">',
+     '<TcPlcObject Version="1.1.0.1" ProductVersion="3.1.4022.18">',
      "older than 3.1.4024"),
 ])
 def test_a_file_of_the_wrong_shape_is_found(exported, tmp_path, file, old, new, expected):

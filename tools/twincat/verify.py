@@ -139,7 +139,7 @@ def _object_problems(path: Path, report: VerifyReport) -> list[str]:
     tag = OBJECT_TAGS[path.suffix]
     if root.tag != "TcPlcObject" or root.get("Version") != TC_PLC_OBJECT_VERSION:
         problems.append(f"{path.name}: root is not <TcPlcObject Version=\"{TC_PLC_OBJECT_VERSION}\">")
-    if _version(root.get("ProductVersion", "")) < MIN_PRODUCT_VERSION:
+    if root.get("ProductVersion") is not None and _version(root.get("ProductVersion")) < MIN_PRODUCT_VERSION:
         problems.append(f"{path.name}: ProductVersion {root.get('ProductVersion')!r} is older than 3.1.4024")
     objects = list(root)
     if len(objects) != 1 or objects[0].tag != tag:
