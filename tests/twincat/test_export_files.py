@@ -9,6 +9,7 @@ from pathlib import Path
 
 from tools.twincat import export_twincat
 from tools.twincat.frontend import parse_unit_text
+from tools.twincat.manifest import MANIFEST_NAME
 from tools.twincat.roundtrip import plcproj_files, read_tc_object
 from tools.twincat.verify import GUID
 
@@ -65,7 +66,7 @@ def test_the_plcproj_lists_every_file_and_nothing_else(exported):
     project_dir = exported.result.project_dir
     listed = {str(p) for p in plcproj_files(exported.result.plcproj)}
     on_disk = {p.relative_to(project_dir).as_posix() for p in project_dir.rglob("*")
-               if p.is_file() and p.suffix != ".plcproj"}
+               if p.is_file() and p.suffix != ".plcproj" and p.name != MANIFEST_NAME}
     assert listed == on_disk
     assert 'Include="POUs\\Programs\\PRG_Main.TcPOU"' in exported.result.plcproj.read_text(encoding="utf-8-sig")
 

@@ -8,7 +8,9 @@
 Stages in their own modules: `units` cuts the sources into TwinCAT objects,
 `portability` refuses what would behave differently under TwinCAT, `gvl`
 writes the I/O and constants GVLs, `tcfiles` the .TcPOU/.TcDUT/.TcGVL/
-.TcTTO/.plcproj texts, `plcopen` the PLCopen XML, `verify` checks a result,
+.TcTTO/.plcproj texts, `merge` merges the .plcproj into the one XAE keeps,
+`manifest` records what an export wrote and owns, `plcopen` the PLCopen
+XML, `verify` checks a result,
 `roundtrip` takes the ST back out of the files, `scan_cost` measures the
 application's scan time.
 """

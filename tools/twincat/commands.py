@@ -3,6 +3,10 @@
     ttb export twincat out/                 write out/TtbBeltControl/... and the PLCopen file
     ttb export twincat out/ --check         then check it (shape, TC6 schema, blark, declarations)
     ttb export twincat out/ --links io-links.toml   add TcLinkTo attributes to the I/O GVL
+    ttb export twincat out/ --force         replace files of the export that were changed since
+
+Exporting again into the same folder keeps what XAE added to the project; see
+tools/twincat/export.py and docs/twincat.md.
 
 Exit code 0 when exported (and, with --check, every check passed).
 """
@@ -31,6 +35,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     twincat.add_argument("--program", default=MAIN_PROGRAM, help=f"program the task calls (default: {MAIN_PROGRAM})")
     twincat.add_argument("--links", type=Path, default=None,
                          help="TOML file with a [links] table: signal = \"TwinCAT I/O path\" (adds TcLinkTo)")
+    twincat.add_argument("--force", action="store_true",
+                         help="replace (or delete) files of the last export that were changed since, instead of "
+                              "refusing")
     twincat.add_argument("--check", action="store_true",
                          help="check the result: XML shape, TC6 schema, blark parse, declarations")
     twincat.set_defaults(func=_export_twincat)
@@ -39,9 +46,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 def _export_twincat(args: argparse.Namespace) -> int:
     links = load_links(args.links) if args.links else None
     result = export_twincat(args.outdir, plc_dir=args.plc_dir, io_definition=args.io, project=args.name,
-                            program=args.program, links=links)
+                            program=args.program, links=links, force=args.force)
     print(f"{result.plcproj}: {result.pou_count} POUs, {result.dut_count} DUTs, {len(result.gvls)} GVLs, 1 task "
-          f"({len(result.changed)} files changed, {len(result.removed)} stale removed)")
+          f"({len(result.changed)} files changed, {len(result.removed)} of the last export removed)")
+    for path in result.overwritten:
+        print(f"replaced (--force), it was not as the last export left it: {path}")
     print(f"{result.plcopen}: PLCopen XML (tc6_0200)")
     libraries = ", ".join(result.libraries) or "none"
     print(f"TwinCAT libraries needed: {libraries}")

@@ -113,9 +113,9 @@ def stc_gvl_declarations(name: str, blocks: list[st.VarBlock]) -> Declaration:
 
 
 # ------------------------------------------------------------------ blark's
-def blark_declarations(plcproj: Path, workers: int | None = None,
-                       cache_dir: Path | None = None) -> tuple[Declarations, list[str]]:
-    """What blark finds in the POUs, DUTs and GVLs a .plcproj lists; plus every parse problem.
+def blark_declarations(plcproj: Path, workers: int | None = None, cache_dir: Path | None = None,
+                       files: list[Path] | None = None) -> tuple[Declarations, list[str]]:
+    """What blark finds in the POUs, DUTs and GVLs a .plcproj lists (or in `files`); plus every parse problem.
 
     blark's Earley parser takes seconds on a large POU, so the files are
     parsed in parallel, the largest first, and with `cache_dir` a result is
@@ -123,7 +123,7 @@ def blark_declarations(plcproj: Path, workers: int | None = None,
     """
     from tools.twincat.roundtrip import plcproj_files
 
-    paths = [plcproj.parent / Path(*p.parts) for p in plcproj_files(plcproj)]
+    paths = files if files is not None else [plcproj.parent / Path(*p.parts) for p in plcproj_files(plcproj)]
     paths = sorted((p for p in paths if p.suffix in (".TcPOU", ".TcDUT", ".TcGVL")), key=lambda p: -p.stat().st_size)
     found: Declarations = {}
     problems: list[str] = []

@@ -11,8 +11,12 @@ Writes, below OUTDIR:
     <Project>/GVLs/GVL_IO.TcGVL        the I/O, from the one I/O definition
     <Project>/GVLs/GVL_Param_Build.TcGVL  constants naming what was tested
     <Project>_PLCopen.xml              the same, for "Import PLCopenXML"
-Folders follow the sources' folders below plc/. Stale TwinCAT files of an
-earlier export (a POU since removed) are deleted; nothing else is touched.
+    <Project>/.ttb-export.json         the manifest: what this export wrote and owns
+Folders follow the sources' folders below plc/. The next export removes only
+files the manifest lists and it no longer writes (a POU since removed), and
+merges the .plcproj (`merge`): what XAE added to the project stays. A file
+of the export changed since (its hash differs from the manifest's) is
+neither overwritten nor removed without `force`: the export refuses, naming it.
 """
 from __future__ import annotations
 
@@ -28,6 +32,8 @@ from tools.twincat import tcfiles
 from tools.twincat.errors import ExportError
 from tools.twincat.frontend import parse_unit_text
 from tools.twincat.gvl import GvlText, export_gvls
+from tools.twincat.manifest import MANIFEST_NAME, Manifest, digest, load_manifest, write_manifest
+from tools.twincat.merge import merge_plcproj
 from tools.twincat.plcopen import plcopen_text
 from tools.twincat.portability import check_sources, needed_libraries
 from tools.twincat.units import PouUnit, TypeUnit, Unit, split_sources
@@ -49,7 +55,9 @@ class ExportResult:
     plcopen: Path
     files: list[Path] = field(default_factory=list)  # every file of the PLC project, plcproj included
     changed: list[Path] = field(default_factory=list)  # those whose bytes changed (or are new)
-    removed: list[Path] = field(default_factory=list)  # stale TwinCAT files deleted
+    removed: list[Path] = field(default_factory=list)  # files of the previous export deleted
+    overwritten: list[Path] = field(default_factory=list)  # files changed since, replaced under force
+    manifest: Path | None = None
     units: list[Unit] = field(default_factory=list)
     gvls: list[GvlText] = field(default_factory=list)
     libraries: list[str] = field(default_factory=list)
@@ -71,8 +79,14 @@ def export_twincat(
     program: str = MAIN_PROGRAM,
     links: Mapping[str, str] | None = None,
     sources: list[SourceFile] | None = None,
+    force: bool = False,
 ) -> ExportResult:
-    """Export the PLC sources (default: every .st below plc/) as a TwinCAT project below outdir."""
+    """Export the PLC sources (default: every .st below plc/) as a TwinCAT project below outdir.
+
+    Refuses (ExportError, nothing written) to overwrite or remove a file that
+    changed since the last export, or one in the way that no export wrote,
+    unless `force`.
+    """
     plc_dir = (plc_dir or PROJECT_ROOT / "plc").resolve()
     layout = layout_image(load_io_definition(io_definition or plc_dir / "io.toml"))
     if sources is None:
@@ -89,18 +103,36 @@ def export_twincat(
     result = ExportResult(outdir, project, project_dir, project_dir / f"{project}.plcproj",
                           outdir / f"{project}_PLCopen.xml", units=units, gvls=gvls,
                           libraries=needed_libraries(sources))
-    texts = project_texts(project, program, layout, units, gvls, result.libraries)
+    texts, plc_project = project_texts(project, program, layout, units, gvls, result.libraries)
+    previous = load_manifest(project_dir)
+    written = {relative: tcfiles.file_bytes(text) for relative, text in texts.items()}
+    stale = [PurePosixPath(r) for r in (previous.files if previous else {}) if PurePosixPath(r) not in written]
+    _refuse_overwrites(project_dir, written, stale, previous, force, result)
+    if result.plcproj.is_file():
+        plcproj_text = merge_plcproj(tcfiles.file_text(result.plcproj.read_bytes()), plc_project,
+                                     previous.plcproj if previous else {})
+    else:
+        plcproj_text = tcfiles.plcproj_text(plc_project)
     for relative, text in texts.items():
         _write(result, project_dir / Path(*relative.parts), text)
-    _remove_stale(result)
+    _write(result, result.plcproj, plcproj_text)
+    for relative in stale:
+        _remove(result, project_dir, relative)
+    result.manifest = project_dir / MANIFEST_NAME
+    items = tcfiles.plcproj_items(plc_project)
+    manifest = Manifest(project, {str(r): digest(data) for r, data in written.items()},
+                        {"properties": list(tcfiles.OWNED_PROPERTIES),
+                         **{kind: [include for include, _ in items[kind]] for kind in tcfiles.ITEM_KINDS}})
+    if write_manifest(project_dir, manifest):
+        result.changed.append(result.manifest)
     if tcfiles.write_text_file(result.plcopen, plcopen_text(project, units, gvls)):
         result.changed.append(result.plcopen)
     return result
 
 
 def project_texts(project: str, program: str, layout: ImageLayout, units: list[Unit], gvls: list[GvlText],
-                  libraries: list[str]) -> dict[PurePosixPath, str]:
-    """Every file of the PLC project (relative path -> text), the .plcproj last."""
+                  libraries: list[str]) -> tuple[dict[PurePosixPath, str], tcfiles.PlcProject]:
+    """Every object file of the PLC project (relative path -> text), and what its .plcproj lists."""
     texts: dict[PurePosixPath, str] = {}
     for unit in units:
         if isinstance(unit, PouUnit):
@@ -122,8 +154,7 @@ def project_texts(project: str, program: str, layout: ImageLayout, units: list[U
         link_always={GVL_FOLDER / f"{g.name}.TcGVL" for g in gvls if g.link_always},
         libraries=[tcfiles.LibraryReference(name) for name in libraries],
     )
-    texts[PurePosixPath(f"{project}.plcproj")] = tcfiles.plcproj_text(plc_project)
-    return texts
+    return texts, plc_project
 
 
 def _refuse_clashes(texts: dict[PurePosixPath, str]) -> None:
@@ -142,9 +173,41 @@ def _write(result: ExportResult, path: Path, text: str) -> None:
         result.changed.append(path)
 
 
-def _remove_stale(result: ExportResult) -> None:
-    keep = {p.resolve() for p in result.files}
-    for path in sorted(result.project_dir.rglob("*")):
-        if path.is_file() and path.suffix in TWINCAT_SUFFIXES and path.resolve() not in keep:
-            path.unlink()
-            result.removed.append(path)
+def _refuse_overwrites(project_dir: Path, written: dict[PurePosixPath, bytes], stale: list[PurePosixPath],
+                       previous: Manifest | None, force: bool, result: ExportResult) -> None:
+    """Files the export would overwrite or remove though the last export did not leave them so."""
+    recorded = previous.files if previous else {}
+    problems = []
+    for relative, data in written.items():
+        path = project_dir / Path(*relative.parts)
+        if not path.is_file():
+            continue
+        current = path.read_bytes()
+        if current == data or digest(current) == recorded.get(str(relative)):
+            continue
+        why = "changed since the last export" if str(relative) in recorded else "not written by an earlier export"
+        problems.append(f"{relative} ({why})")
+        result.overwritten.append(path)
+    for relative in stale:
+        path = project_dir / Path(*relative.parts)
+        if path.is_file() and digest(path.read_bytes()) != recorded[str(relative)]:
+            problems.append(f"{relative} (changed since the last export, which wrote it; the sources no longer have it)")
+            result.overwritten.append(path)
+    if problems and not force:
+        raise ExportError(f"{project_dir}: the export would overwrite or remove files it did not leave that way:\n  "
+                          + "\n  ".join(problems)
+                          + "\nCarry the change into the ST sources and export again, or export with --force to "
+                            "replace them with the export's (a file the sources no longer have is then deleted).")
+
+
+def _remove(result: ExportResult, project_dir: Path, relative: PurePosixPath) -> None:
+    """Delete a file of the previous export, and the folders it leaves empty."""
+    path = project_dir / Path(*relative.parts)
+    if not path.is_file():
+        return
+    path.unlink()
+    result.removed.append(path)
+    folder = path.parent
+    while folder != project_dir and folder.is_dir() and not any(folder.iterdir()):
+        folder.rmdir()
+        folder = folder.parent

@@ -2,13 +2,15 @@
 
 - shape: every file is well-formed XML of the shape public TwinCAT projects
   keep (TcPlcObject 1.1.0.1 with one object named like its file, a GUID Id,
-  ST in CDATA, the .plcproj listing exactly the files there are);
+  ST in CDATA, the .plcproj listing them all and only files there are);
 - schema: the PLCopen file validates against the TC6 XML schema;
 - parse: blark, the TwinCAT ST parser, reads every POU, DUT and GVL;
-- declarations: what blark finds equals what our front end finds in the
-  sources (POUs, variables, types, initial values), the I/O GVL equals the
+- declarations: what blark finds in the export's files equals what our
+  front end finds in the sources (POUs, variables, types, initial values), the I/O GVL equals the
   C build's CONFIGURATION, and every VAR_EXTERNAL has its global.
-`verify_export` runs them all; each check is also a function of its own.
+`verify_export` runs them all on the files the export wrote (objects XAE
+added to the project are its own business); each check is also a function
+of its own.
 """
 from __future__ import annotations
 
@@ -29,6 +31,7 @@ from tools.twincat.plcopen import parse_gvl_text
 from tools.twincat.roundtrip import OBJECT_TAGS, plcproj_files
 from tools.twincat.tcfiles import MSBUILD_NAMESPACE, TC_PLC_OBJECT_VERSION
 from tools.twincat.gvl import IO_GVL_NAME
+from tools.twincat.manifest import load_manifest
 
 GUID = re.compile(r"^\{[0-9a-f]{8}-[0-9a-f]{4}-[0-9a-f]{4}-[0-9a-f]{4}-[0-9a-f]{12}\}$")
 MIN_PRODUCT_VERSION = (3, 1, 4024)
@@ -75,13 +78,14 @@ def verify_export(result: ExportResult, sources: list[SourceFile], layout: Image
     per file content for the next run.
     """
     report = VerifyReport()
-    report.problems += shape_problems(result.project_dir, result.plcproj, report)
+    own = export_files(result.project_dir)
+    report.problems += shape_problems(result.project_dir, result.plcproj, report, files=own)
     if xsd is not None:
         from tools.twincat.schema import validate_plcopen
 
         report.problems += validate_plcopen(result.plcopen, xsd)
         report.schema_checked = True
-    found, parse_problems = blark_found or blark_declarations(result.plcproj, cache_dir=cache_dir)
+    found, parse_problems = blark_found or blark_declarations(result.plcproj, cache_dir=cache_dir, files=own)
     report.problems += parse_problems
     report.parsed = len(found)
     expected = expected_declarations(sources, layout, result)
@@ -90,6 +94,14 @@ def verify_export(result: ExportResult, sources: list[SourceFile], layout: Image
     report.declarations_compared = len(expected)
     report.variables_compared = sum(len(d.variables) for d in expected.values())
     return report
+
+
+def export_files(project_dir: Path) -> list[Path] | None:
+    """The object files the export wrote, as its manifest lists them (None: no manifest, take all)."""
+    manifest = load_manifest(project_dir)
+    if manifest is None:
+        return None
+    return [project_dir / Path(*PurePosixPath(r).parts) for r in sorted(manifest.files)]
 
 
 def expected_declarations(sources: list[SourceFile], layout: ImageLayout, result: ExportResult) -> Declarations:
@@ -115,16 +127,19 @@ def external_problems(found: dict[str, Declaration], program: str) -> list[str]:
 
 
 # ------------------------------------------------------------------ shape
-def shape_problems(project_dir: Path, plcproj: Path, report: VerifyReport | None = None) -> list[str]:
+def shape_problems(project_dir: Path, plcproj: Path, report: VerifyReport | None = None,
+                   files: list[Path] | None = None) -> list[str]:
+    """The shape of `files` (default: every TwinCAT file in project_dir) and of the .plcproj."""
     report = report or VerifyReport()
     problems: list[str] = []
-    on_disk = {PurePosixPath(*p.relative_to(project_dir).parts) for p in project_dir.rglob("*")
-               if p.is_file() and p.suffix in TWINCAT_SUFFIXES and p != plcproj}
-    for relative in sorted(on_disk):
+    if files is None:
+        files = [p for p in project_dir.rglob("*") if p.is_file() and p.suffix in TWINCAT_SUFFIXES and p != plcproj]
+    checked = {PurePosixPath(*Path(p).relative_to(project_dir).parts) for p in files}
+    for relative in sorted(checked):
         path = project_dir / Path(*relative.parts)
         problems += _object_problems(path, report)
         report.files += 1
-    problems += _plcproj_problems(plcproj, on_disk)
+    problems += _plcproj_problems(plcproj, checked)
     report.files += 1
     return problems
 
@@ -186,7 +201,7 @@ def _task_problems(path: Path, task: ET.Element) -> list[str]:
     return problems
 
 
-def _plcproj_problems(plcproj: Path, on_disk: set[PurePosixPath]) -> list[str]:
+def _plcproj_problems(plcproj: Path, checked: set[PurePosixPath]) -> list[str]:
     data = plcproj.read_bytes()
     problems = _encoding_problems(plcproj, data)
     try:
@@ -205,9 +220,11 @@ def _plcproj_problems(plcproj: Path, on_disk: set[PurePosixPath]) -> list[str]:
     listed = plcproj_files(plcproj)
     if len(listed) != len(set(listed)):
         problems.append(f"{plcproj.name}: a file is listed twice")
-    if set(listed) != on_disk:
-        problems.append(f"{plcproj.name}: lists {sorted(map(str, set(listed) - on_disk))} that are not there and "
-                        f"misses {sorted(map(str, on_disk - set(listed)))}")
+    absent = {p for p in listed if not (plcproj.parent / Path(*p.parts)).is_file()}
+    missed = checked - set(listed)
+    if absent or missed:
+        problems.append(f"{plcproj.name}: lists {sorted(map(str, absent))} that are not there and "
+                        f"misses {sorted(map(str, missed))}")
     folders = {PurePosixPath(*PurePosixPath(f.get("Include", "").replace("\\", "/")).parts)
                for f in root.findall("m:ItemGroup/m:Folder", ns)}
     needed = {parent for path in listed for parent in path.parents if str(parent) != "."}
