@@ -63,3 +63,15 @@ def test_the_export_uses_nothing_posix_only():
         assert not imported & POSIX_ONLY_MODULES, f"{path.name} imports {imported & POSIX_ONLY_MODULES}"
         calls = [node for node in ast.walk(tree) if isinstance(node, ast.keyword) and node.arg == "shell"]
         assert not calls, f"{path.name} runs a shell"
+
+
+def test_force_replaces_a_file_changed_since_the_last_export(tmp_path, capsys):
+    assert _run(["export", "twincat", str(tmp_path)]) == 0
+    gvl = tmp_path / "TtbBeltControl" / "GVLs" / "GVL_IO.TcGVL"
+    gvl.write_bytes(gvl.read_bytes() + b"\r\n")
+    with pytest.raises(ExportError, match="export with --force"):
+        _run(["export", "twincat", str(tmp_path)])
+    capsys.readouterr()
+    assert _run(["export", "twincat", str(tmp_path), "--force"]) == 0
+    assert f"replaced (--force), it was not as the last export left it: {gvl}" in capsys.readouterr().out
+    assert not gvl.read_bytes().endswith(b"\r\n")
