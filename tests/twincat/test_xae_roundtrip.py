@@ -227,6 +227,9 @@ XAE_PLCPROJ = """<?xml version="1.0" encoding="utf-8"?>
     </Compile>
   </ItemGroup>
   <ItemGroup>
+    <Folder Include="POUs" />
+  </ItemGroup>
+  <ItemGroup>
     <PlaceholderReference Include="Tc2_System">
       <DefaultResolution>Tc2_System, * (Beckhoff Automation GmbH)</DefaultResolution>
       <Namespace>Tc2_System</Namespace>
@@ -277,3 +280,20 @@ def test_the_checks_of_an_export_look_at_its_own_files_only(exported, tmp_path, 
     report = verify_export(again, exported.sources, exported.layout, cache_dir=check_cache_dir() / "blark")
     assert report.passed, "\n".join(report.problems)
     assert report.files == len(again.files) and report.pous == again.pou_count
+
+
+def test_a_folder_the_export_leaves_stays_while_xae_keeps_a_pou_in_it(tmp_path, plc_copy):
+    plc = plc_copy({"POUs/Extra/FB_EdgeCount.st": EDGE_FB})
+    result = export_twincat(tmp_path / "out", plc_dir=plc)
+    helper = result.project_dir / "POUs" / "Extra" / "FB_Helper.TcPOU"
+    helper.write_bytes(tcfiles.file_bytes(XAE_POU))
+    text = tcfiles.file_text(result.plcproj.read_bytes())
+    compile_end = text.index("  </ItemGroup>")
+    text = text[:compile_end] + XAE_COMPILE.replace("Helpers", "Extra") + text[compile_end:]
+    result.plcproj.write_bytes(tcfiles.file_bytes(text))
+    (plc / "POUs" / "Extra" / "FB_EdgeCount.st").unlink()
+    again = export_twincat(tmp_path / "out", plc_dir=plc)
+    assert [p.name for p in again.removed] == ["FB_EdgeCount.TcPOU"] and helper.is_file()
+    text = tcfiles.file_text(again.plcproj.read_bytes())
+    assert '<Folder Include="POUs\\Extra" />' in text and "POUs\\Extra\\FB_Helper.TcPOU" in text
+    assert "FB_EdgeCount" not in text

@@ -14,7 +14,8 @@ parsed tree back out (which would respell `<v></v>`, `xmlns=""` and the like).
   the items of its kind, in the export's order (by path, ignoring case), or in
   an ItemGroup of its own after those of the kinds before it.
 - An item the previous export owned (its manifest says so) that this export
-  no longer writes is removed, with an ItemGroup that it leaves empty. Items
+  no longer writes is removed, with an ItemGroup that it leaves empty; but a
+  Folder item stays while the project has an item inside the folder. Items
   nobody owned are never removed.
 """
 from __future__ import annotations
@@ -59,16 +60,21 @@ def merge_plcproj(existing: str, project: PlcProject, owned_before: dict[str, li
     removed: set[int] = set()  # id() of the items to remove
     filled: set[int] = set()  # id() of the groups that get new items
     anchor = _property_group(root)  # a new ItemGroup goes after the last group of an earlier kind
+    staying: set[str] = set()  # keys of the Compile and Folder items the merged project has
     for kind in ITEM_KINDS:
         wanted = {item_key(include): text for include, text in fresh[kind]}
         old = {item_key(include) for include in owned_before.get(kind, [])}
         items = [(g, n) for g in groups for n in g.children if n.tag == kind]
+        if kind == "Folder":  # XAE's folders stay, and so do the export's old ones holding anything that stays
+            staying |= {item_key(n.attrs.get("Include", "")) for _, n in items} - old
         for _, node in items:
             key = item_key(node.attrs.get("Include", ""))
             if key in wanted:
                 edit(node.start, node.end, wanted.pop(key))
-            elif key in old:
+            elif key in old and not (kind == "Folder" and _holds(key, staying)):
                 removed.add(id(node))
+        staying |= {item_key(n.attrs.get("Include", "")) for _, n in items if id(n) not in removed}
+        staying |= {item_key(include) for include, _ in fresh[kind]}
         missing = [(key, text) for key, text in ((item_key(i), t) for i, t in fresh[kind]) if key in wanted]
         if missing and items:
             home = items[0][0]  # the first group holding items of this kind
@@ -95,6 +101,10 @@ def merge_plcproj(existing: str, project: PlcProject, owned_before: dict[str, li
             for node in gone:
                 edit(*_line_span(data, node), "")
     return _apply(data, edits).decode("utf-8")
+
+
+def _holds(folder: str, keys: set[str]) -> bool:
+    return any(key.startswith(folder + "/") for key in keys)
 
 
 def _merge_properties(data: bytes, root: _Node, project: PlcProject, edit) -> None:
