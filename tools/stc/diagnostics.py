@@ -31,6 +31,7 @@ class Diagnostic:
     coord: Coord
     message: str
     severity: str = ERROR
+    rule: str = field(default="", compare=False)  # lint: the group of checks it belongs to ("twincat")
 
     def format(self) -> str:
         """`file:line:col: error: message`, the only error format of the compiler."""
