@@ -99,3 +99,133 @@ def test_tc2_standard_is_needed_exactly_when_its_blocks_are_used():
                                    "F_B := LIMIT(0.0, X, 1.0);\nEND_FUNCTION\n")
     assert needed_libraries([edge, plain]) == ["Tc2_Standard"]
     assert needed_libraries([plain]) == [], "LIMIT and the conversions are built into TwinCAT's compiler"
+
+
+# ---- what both compilers accept but TwinCAT runs differently (tools/stc/lint.py, rules tagged "twincat")
+
+def _exports(tmp_path, plc) -> None:
+    export_twincat(tmp_path / "out", plc_dir=plc)
+
+
+FOR_ONCE = """FUNCTION_BLOCK FB_ForOnce
+VAR_OUTPUT
+  Passes : INT; (* passes of the loop *)
+END_VAR
+VAR
+  I : INT; (* loop counter *)
+END_VAR
+Passes := 0;
+FOR I := 1 TO 1 DO
+  Passes := Passes + 1;
+END_FOR;
+END_FUNCTION_BLOCK
+"""
+
+
+def test_a_for_loop_twincat_runs_once_and_matiec_never_is_refused(tmp_path, plc_copy):
+    message = _refused(tmp_path, plc_copy({"POUs/FB_ForOnce.st": FOR_ONCE}))
+    assert ("plc/POUs/FB_ForOnce.st:9:1: FOR from 1 TO 1: TwinCAT runs this loop once, matiec's C skips it"
+            in message)
+
+
+def test_a_for_loop_with_the_same_passes_everywhere_is_exported(tmp_path, plc_copy):
+    _exports(tmp_path, plc_copy({"POUs/FB_ForOnce.st": FOR_ONCE.replace("TO 1 DO", "TO 3 DO")}))
+
+
+def test_a_for_loop_twincat_never_ends_is_refused(tmp_path, plc_copy):
+    looping = FOR_ONCE.replace("I : INT;", "I : SINT;").replace("Passes : INT;", "Passes : DINT;")
+    message = _refused(tmp_path, plc_copy({"POUs/FB_ForOnce.st": looping.replace("1 TO 1 DO", "0 TO 127 DO")}))
+    assert ("plc/POUs/FB_ForOnce.st:9:1: FOR TO 127: after its last pass TwinCAT steps the SINT counter to 128, "
+            "past the type's upper bound") in message
+
+
+DIVISION = """FUNCTION F_Share : DINT
+VAR_INPUT
+  Total : DINT; (* to share *)
+  Parts : DINT; (* how many parts *)
+END_VAR
+F_Share := Total / Parts;
+END_FUNCTION
+"""
+
+GUARDED_DIVISION = """FUNCTION F_Share : DINT
+VAR_INPUT
+  Total : DINT; (* to share *)
+  Parts : DINT; (* how many parts *)
+END_VAR
+IF Parts <> 0 THEN
+  F_Share := Total / Parts + Total MOD Parts;
+ELSE
+  F_Share := 0;
+END_IF;
+END_FUNCTION
+"""
+
+
+def test_an_unguarded_integer_division_is_refused(tmp_path, plc_copy):
+    message = _refused(tmp_path, plc_copy({"POUs/F_Share.st": DIVISION}))
+    assert ("plc/POUs/F_Share.st:6:20: integer division by 'PARTS', which may be zero: TwinCAT raises a "
+            "divide-by-zero exception and stops the task") in message
+
+
+def test_an_unguarded_integer_mod_is_refused(tmp_path, plc_copy):
+    message = _refused(tmp_path, plc_copy({"POUs/F_Share.st": DIVISION.replace("Total / Parts", "Total MOD Parts")}))
+    assert "plc/POUs/F_Share.st:6:22: integer MOD by 'PARTS', which may be zero" in message
+
+
+def test_a_division_guarded_by_an_enclosing_if_is_exported(tmp_path, plc_copy):
+    _exports(tmp_path, plc_copy({"POUs/F_Share.st": GUARDED_DIVISION}))
+
+
+LONG_TIME = """FUNCTION_BLOCK FB_Long
+VAR_OUTPUT
+  Done : BOOL; (* TRUE when elapsed *)
+END_VAR
+VAR CONSTANT
+  WAIT : TIME := T#50d; (* longer than TwinCAT's TIME holds *)
+END_VAR
+Done := TRUE;
+END_FUNCTION_BLOCK
+"""
+
+
+def test_a_duration_beyond_twincats_time_is_refused(tmp_path, plc_copy):
+    message = _refused(tmp_path, plc_copy({"POUs/FB_Long.st": LONG_TIME}))
+    assert ("plc/POUs/FB_Long.st:6:18: T#50d: beyond T#49d17h2m47s295ms, the most TwinCAT's 32-bit millisecond "
+            "TIME holds") in message
+
+
+def test_the_longest_duration_twincats_time_holds_is_exported(tmp_path, plc_copy):
+    _exports(tmp_path, plc_copy({"POUs/FB_Long.st": LONG_TIME.replace("T#50d", "T#49d17h2m47s295ms")}))
+
+
+CONVERSION = """FUNCTION F_ToCounts : INT
+VAR_INPUT
+  Value : REAL; (* in counts *)
+END_VAR
+VAR
+  Bounded : REAL; (* Value within INT *)
+END_VAR
+Bounded := LIMIT(-32768.0, Value, 32767.0);
+F_ToCounts := REAL_TO_INT(Value) + REAL_TO_INT(Bounded);
+END_FUNCTION
+"""
+
+
+def test_a_real_to_int_conversion_of_an_unbounded_value_is_refused(tmp_path, plc_copy):
+    message = _refused(tmp_path, plc_copy({"POUs/F_ToCounts.st": CONVERSION}))
+    assert ("plc/POUs/F_ToCounts.st:9:15: REAL_TO_INT of a value not bounded to INT's range -32768..32767: out of "
+            "range TwinCAT's result is undefined") in message
+    assert "F_ToCounts.st:9:37" not in message, "a variable assigned only from LIMIT is bounded"
+
+
+def test_a_conversion_whose_limit_is_wider_than_the_target_is_refused(tmp_path, plc_copy):
+    wide = CONVERSION.replace("REAL_TO_INT(Value) + ", "").replace("32767.0", "40000.0")
+    message = _refused(tmp_path, plc_copy({"POUs/F_ToCounts.st": wide}))
+    assert "plc/POUs/F_ToCounts.st:9:15: REAL_TO_INT of a value not bounded to INT's range -32768..32767 " \
+           "(it may be -32768..40000)" in message
+
+
+def test_a_real_to_int_conversion_of_a_bounded_value_is_exported(tmp_path, plc_copy):
+    bounded = CONVERSION.replace("REAL_TO_INT(Value)", "REAL_TO_INT(LIMIT(-100.0, Value, 100.0) * 300.0)")
+    _exports(tmp_path, plc_copy({"POUs/F_ToCounts.st": bounded}))

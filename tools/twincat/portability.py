@@ -7,7 +7,12 @@ are refused here with file:line, before anything is written:
 - TIME conversions: matiec's TIME_TO_REAL/TIME_TO_DINT count seconds,
   TwinCAT's count milliseconds (TIME is a 32-bit millisecond count there);
   DINT_TO_TIME and friends read their argument in those units too.
-- Durations finer than 1 ms (`T#0.5ms`): TwinCAT's TIME cannot hold them.
+- What `ttb lint` finds TwinCAT runs differently (tools/stc/lint.py, the
+  rules tagged "twincat"): FOR loops whose constant bounds give another
+  number of passes, integer division or MOD by a divisor that may be zero,
+  TIME literals TwinCAT's TIME cannot hold (negative, over
+  T#49d17h2m47s295ms, finer than 1 ms), REAL/LREAL to integer conversions
+  of values not bounded to the target's range.
 - Names TwinCAT reserves though IEC does not (POINTER, REFERENCE, THIS ...).
 - A VAR_EXTERNAL of the main program that the I/O definition does not
   declare with the same type (TwinCAT refuses it; the C build would too).
@@ -28,6 +33,7 @@ from tools.backends.base import SourceFile
 from tools.stc import syntax as st
 from tools.stc.diagnostics import DiagnosticSink
 from tools.stc.lexer import tokenize
+from tools.stc.lint import twincat_findings
 from tools.twincat.errors import ExportError
 from tools.twincat.frontend import parse_unit_text, type_text
 from tools.twincat.units import PouUnit, Unit
@@ -58,8 +64,8 @@ class Finding:
 
 def check_sources(sources: list[SourceFile], units: list[Unit], layout: ImageLayout, program: str) -> None:
     """Raise ExportError listing every finding, or return quietly."""
-    findings = [*token_findings(sources), *external_findings(sources, units, layout, program),
-                *period_findings(sources, layout)]
+    findings = [*token_findings(sources), *behaviour_findings(sources),
+                *external_findings(sources, units, layout, program), *period_findings(sources, layout)]
     if findings:
         raise ExportError("the sources would not behave the same under TwinCAT:\n"
                           + "\n".join(str(f) for f in findings))
@@ -75,9 +81,12 @@ def token_findings(sources: list[SourceFile]) -> list[Finding]:
                                         "milliseconds; keep durations as TIME (timers) or as REAL seconds constants"))
             elif token.kind == "IDENT" and word in TWINCAT_RESERVED:
                 findings.append(Finding(str(token.coord), f"'{token.text}' is reserved in TwinCAT; rename it"))
-            elif token.kind == "TIME" and not _whole_ms(token.value.parts):
-                findings.append(Finding(str(token.coord), f"{token.text}: TwinCAT's TIME counts whole milliseconds"))
     return findings
+
+
+def behaviour_findings(sources: list[SourceFile]) -> list[Finding]:
+    """The lint rules of what TwinCAT runs differently (FOR bounds, division by zero, TIME range, conversions)."""
+    return [Finding(str(d.coord), d.message) for d in twincat_findings([(s.name, s.text) for s in sources])]
 
 
 def external_findings(sources: list[SourceFile], units: list[Unit], layout: ImageLayout,
@@ -134,8 +143,3 @@ def needed_libraries(sources: list[SourceFile]) -> list[str]:
 def _tokens(source: SourceFile):
     sink = DiagnosticSink()
     return [t for t in tokenize(source.text, source.name, sink).tokens if t.kind != "EOF"]
-
-
-def _whole_ms(parts: dict[str, str]) -> bool:
-    total = sum(float(number) * MS_PER_UNIT[unit] for unit, number in parts.items())
-    return abs(total - round(total)) < 1e-9
