@@ -52,11 +52,11 @@ def test_the_for_rule_flags_exactly_the_loops_twincat_runs_another_number_of_tim
 
 
 def _program(decls: str, body: str) -> str:
-    """A PROGRAM whose X (an input: any value) and other variables are declared at lines 3 and on."""
-    if "X :" in decls:
-        decls = decls.replace("  X :", "  X_ :").replace("X_ :", "X :", 1)
-        return f"PROGRAM P\nVAR_INPUT\n{decls.splitlines()[0]}\nEND_VAR\nVAR\n" \
-               + "\n".join(decls.splitlines()[1:]) + f"\nEND_VAR\n{body}\nEND_PROGRAM\n"
+    """A PROGRAM P with the declarations from line 3; a first one of X goes in VAR_INPUT (any value)."""
+    lines = decls.splitlines()
+    if lines[0].startswith("  X :"):
+        return (f"PROGRAM P\nVAR_INPUT\n{lines[0]}\nEND_VAR\nVAR\n" + "\n".join(lines[1:])
+                + f"\nEND_VAR\n{body}\nEND_PROGRAM\n")
     return f"PROGRAM P\nVAR\n{decls}\nEND_VAR\n{body}\nEND_PROGRAM\n"
 
 
