@@ -39,12 +39,12 @@ def test_what_was_learned_survives_a_power_cycle(app_through):
     rig = bench_rig(app_through)
     rig.run(0.5)
     tension(rig)
-    spin(rig, km_h_to_rpm(LEARN_AT_KM_H), 8.0)
-    rig.run(15.0)
+    spin(rig, km_h_to_rpm(LEARN_AT_KM_H), 3.0)  # held at the learning speed until learned (about 7 s)
+    rig.run(9.0)
     assert rig.output("MisalignmentLearned") > 0.5
     learned = rig.output("ZeroDriftDifference_mm"), rig.output("ZeroDriftUncertainty_mm")
     rig.set_plant_input("roller_speed_ref_rpm", 0.0)
-    rig.run(5.0)
+    rig.run(4.0)  # 40 km/h to standstill at the drive's 60 rpm/s
     rig.restart_plc(warm=True)
     rig.run(1.0)
     assert rig.output("MisalignmentLearned") > 0.5
