@@ -53,6 +53,16 @@ STATUS_BITS = {"APPROACH_SPEED": 0, "CONTACT_FORCE": 1, "PRELOAD_SPEED": 2, "PRE
                "LEARNING": 13, "SPEED_HELD": 14, "OUT_OF_REACH": 15}
 
 
+# What a robust application must do on any bench of the uncertainty set (docs/uncertainty.md):
+# the limits the campaign scenario and the mission both judge.
+SPEED_TIMEOUT_S = 90.0  # 150 km/h within 90 s of the request, learning included
+LEARNING_LIMIT_S = 60.0  # of which at most 60 s held at the learning speed
+STRESS_LIMIT_MPA = 440.0 - 10.0  # proof stress less ST_BenchParameters.StressMargin_MPa
+TOTAL_REACTION_MIN_KN = 0.9 * 2.0 * PRELOAD_KN  # the grip rests on the total (docs/application.md)
+TURNING_KM_H = 1.0  # the belt counts as turning above this
+LEARN_SPEED_MARGIN_KM_H = 13.5  # FB_DriveSpeedLimit's 12 km/h plus the drive's overshoot
+
+
 def km_h_to_rpm(speed_km_h: float) -> float:
     """Roller speed [rpm] for a belt speed [km/h] (brief 1: 150 km/h = 795.8 rpm)."""
     return speed_km_h / KM_H_PER_M_S * SECONDS_PER_MINUTE / (math.pi * ROLLER_DIAMETER_M)
@@ -69,6 +79,27 @@ def has_fault(word: float, name: str) -> bool:
 
 def has_status(word: float, name: str) -> bool:
     return bool(int(word) >> STATUS_BITS[name] & 1)
+
+
+def status_seen(trace: Trace, name: str) -> bool:
+    """The StatusWord bit `name` was set at some scan of the trace."""
+    words = trace["StatusWord"].astype(np.int64)
+    return bool(len(words)) and has_status(int(np.bitwise_or.reduce(words)), name)
+
+
+def status_time_s(trace: Trace, name: str, where: np.ndarray | None = None) -> float:
+    """How long [s] the StatusWord bit `name` was set over the trace (over its scans `where` holds)."""
+    if len(trace) < 2:
+        return 0.0
+    bit_set = ((trace["StatusWord"].astype(np.int64) >> STATUS_BITS[name]) & 1).astype(bool)
+    if where is not None:
+        bit_set &= where
+    return float(np.count_nonzero(bit_set)) * float(trace.t_s[1] - trace.t_s[0])
+
+
+def turning(trace: Trace) -> Trace:
+    """The scans of the trace in which the belt turns."""
+    return trace.rows(trace["belt_speed_km_h"] > TURNING_KM_H) if len(trace) else trace
 
 
 def bench_plant_params(overrides: dict | None = None) -> PlantParams:

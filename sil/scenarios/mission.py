@@ -34,8 +34,9 @@ from sil.metrics import step_metrics
 from sil.plc import PlcLibrary
 from sil.rig import Rig
 from sil.scenarios.base import Check, Scenario, ScenarioResult
-from sil.scenarios.bench import (BELT_CENTRE_MM, N_PER_KN, PRELOAD_KN, STATE_CODES, bench_rig, has_status,
-                                 km_h_to_rpm, run_until_output, spin, tension)
+from sil.scenarios.bench import (BELT_CENTRE_MM, LEARN_SPEED_MARGIN_KM_H, LEARNING_LIMIT_S, N_PER_KN, PRELOAD_KN,
+                                 SPEED_TIMEOUT_S, STATE_CODES, STRESS_LIMIT_MPA, TOTAL_REACTION_MIN_KN, bench_rig,
+                                 km_h_to_rpm, run_until_output, spin, status_seen, status_time_s, tension, turning)
 from sil.scenarios.protocol import BELT_SLACK, Setting, stated
 from sil.trace import Trace
 
@@ -57,12 +58,6 @@ REQUEST_PULSE_S = 0.2
 # requirements
 FORCE_TOLERANCE = 0.05  # tension: 40 kN +- 5 % each (brief 4.2)
 SPIN_WINDOW_MM = 1.5  # the first spin-up with nothing learned stays within +-1.5 mm of centre
-SPEED_TIMEOUT_S = 90.0  # 150 km/h within 90 s of the request, learning included
-LEARNING_LIMIT_S = 60.0  # of which at most 60 s held at the learning speed
-STRESS_LIMIT_MPA = 430.0  # proof stress 440 MPa less ST_BenchParameters.StressMargin_MPa
-TOTAL_REACTION_MIN_KN = 0.9 * 2.0 * PRELOAD_KN  # the grip rests on the total (docs/application.md)
-TURNING_KM_H = 1.0
-LEARN_SPEED_MARGIN_KM_H = 13.5  # FB_DriveSpeedLimit's 12 km/h plus the drive's overshoot
 OVERSHOOT_LIMIT_PCT = 5.0  # brief 4, centring
 SETTLING_LIMIT_S = 30.0  # brief 4: about 20 s, slow on purpose; the application's 30 s
 STEADY_ERROR_LIMIT_MM = 0.05
@@ -106,7 +101,7 @@ def mission(plc: PlcLibrary, seed: int = 1, progress: Callable[[str], None] = st
     reached = run_until_output(rig, "RollerSpeed_rpm", lambda v: v >= SPEED_REACHED * km_h_to_rpm(SPEED_KM_H),
                                events["spin_up"] + SPEED_TIMEOUT_S - rig.time_s)
     events["at_speed"] = rig.time_s
-    refused = _refused(rig.trace.window(events["spin_up"]))
+    refused = status_seen(rig.trace.window(events["spin_up"]), "OUT_OF_REACH")
     steps = []
     if refused:
         progress("the belt cannot be held straight: the application refused to go faster")
@@ -158,11 +153,6 @@ def _tyre(rig: Rig, fz_n: float) -> None:
         rig.run(TYRE_RAMP_S / steps)
 
 
-def _refused(trace: Trace) -> bool:
-    words = trace["StatusWord"].astype(np.int64)
-    return bool(len(words)) and has_status(int(np.bitwise_or.reduce(words)), "OUT_OF_REACH")
-
-
 def _judge(trace: Trace, events: dict[str, float], steps: list[tuple[float, float, float]],
            tension_s: float | None, stopped: float | None, released: float | None, reached: float | None,
            refused: bool) -> tuple[dict, list[Check]]:
@@ -178,12 +168,12 @@ def _judge(trace: Trace, events: dict[str, float], steps: list[tuple[float, floa
                Check("tension_force_ext_error_kN", force_ext - PRELOAD_KN, FORCE_TOLERANCE * PRELOAD_KN, "abs<"),
                Check("tension_force_int_error_kN", force_int - PRELOAD_KN, FORCE_TOLERANCE * PRELOAD_KN, "abs<")]
     # the whole run while the belt turns: stress, edges, total tension, faults
-    turning = trace.rows(trace["belt_speed_km_h"] > TURNING_KM_H)
+    turned = turning(trace)
     metrics |= {"refused": refused, "fault_word": int(np.bitwise_or.reduce(trace["FaultWord"].astype(np.int64))),
                 "peak_stress_MPa": float(np.max(trace["belt_stress_mpa"])),
-                "min_edge_stretch_mm": float(np.min(turning["belt_edge_stretch_min_mm"])) if len(turning) else 0.0,
-                "min_total_reaction_kN": float(np.min(turning["force_belt_ext_n"] + turning["force_belt_int_n"]))
-                / N_PER_KN if len(turning) else 0.0}
+                "min_edge_stretch_mm": float(np.min(turned["belt_edge_stretch_min_mm"])) if len(turned) else 0.0,
+                "min_total_reaction_kN": float(np.min(turned["force_belt_ext_n"] + turned["force_belt_int_n"]))
+                / N_PER_KN if len(turned) else 0.0}
     checks += [Check("fault_word", float(metrics["fault_word"]), 0.0, "<="),
                Check("peak_stress_MPa", metrics["peak_stress_MPa"], STRESS_LIMIT_MPA, "<"),
                Check("min_edge_stretch_mm", metrics["min_edge_stretch_mm"], 0.0, ">"),
@@ -199,8 +189,7 @@ def _judge(trace: Trace, events: dict[str, float], steps: list[tuple[float, floa
     spinning = trace.window(events["spin_up"], events["tyre_on"])
     excursion = float(np.max(np.abs(spinning["belt_lateral_mm"] - BELT_CENTRE_MM)))
     speed = float(np.mean(trace.window(events["tyre_on"] - 1.0, events["tyre_on"])["belt_speed_km_h"]))
-    enabled = spinning.rows(spinning["DriveEnable"] > 0.5)
-    learning_s = float(np.sum((enabled["StatusWord"].astype(np.int64) >> 13) & 1)) * float(trace.t_s[1] - trace.t_s[0])
+    learning_s = status_time_s(spinning, "LEARNING", where=spinning["DriveEnable"] > 0.5)
     metrics |= {"spin_up_max_excursion_mm": excursion, "speed_km_h": speed, "learning_s": learning_s,
                 "time_to_speed_s": float("inf") if reached is None else reached - events["spin_up"]}
     checks += [Check("spin_up_max_excursion_mm", excursion, SPIN_WINDOW_MM, "<"),

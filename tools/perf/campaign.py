@@ -44,9 +44,10 @@ from sil.plc import PlcLibrary
 from sil.rig import Rig
 from sil.scenarios import SCENARIOS, Check, Scenario, ScenarioResult, get_scenario
 from sil.plant import build_plant
-from sil.scenarios.bench import (BELT_CENTRE_MM, N_PER_KN, PRELOAD_KN, STATE_CODES, TENSIONING_TIMEOUT_S,
-                                 bench_plant_params, bench_rig, has_status, km_h_to_rpm, run_until_output, spin,
-                                 tension, window_mean)
+from sil.scenarios.bench import (BELT_CENTRE_MM, LEARN_SPEED_MARGIN_KM_H, LEARNING_LIMIT_S, N_PER_KN, PRELOAD_KN,
+                                 SPEED_TIMEOUT_S, STATE_CODES, STRESS_LIMIT_MPA, TENSIONING_TIMEOUT_S,
+                                 TOTAL_REACTION_MIN_KN, TURNING_KM_H, bench_plant_params, bench_rig, km_h_to_rpm,
+                                 run_until_output, spin, status_seen, status_time_s, tension, turning, window_mean)
 from sil.scenarios.variation import Variation, current_variation, merge_overrides, varied
 from sil.trace import Trace
 
@@ -55,8 +56,6 @@ START_AT_S = 0.5
 HOLD_S = 1.0  # tension judged over this time after TensionDone
 SPEED_KM_H = 150.0  # brief 1
 SPIN_S = 30.0  # the operator's set-point ramp 0 -> 150 km/h
-SPEED_TIMEOUT_S = 90.0  # 150 km/h within 90 s of the request, learning included
-LEARNING_LIMIT_S = 60.0  # of which at most 60 s held at the learning speed
 SETTLE_S = 20.0  # after reaching speed, before the step (the loop settles in about 5 s)
 STEP_MM = -1.0  # towards the internal side
 OBSERVE_S = 35.0
@@ -72,17 +71,15 @@ TYRE_MU_Y = 0.5  # lateral force coefficient at that angle
 TYRE_MU_X = 0.015  # rolling resistance
 FORCE_TOLERANCE_KN = 0.05 * PRELOAD_KN  # +-5 %, as the tensioning scenario
 OVER_FORCE_TRIP_KN = 69.5  # ST_BenchParameters.OverForceTrip_N
-STRESS_LIMIT_MPA = 440.0 - 10.0  # proof stress less ST_BenchParameters.StressMargin_MPa
 FIRST_SPIN_WINDOW_MM = 1.5  # nothing learned yet
 SPIN_WINDOW_MM = 1.0  # learned
 ALWAYS_WINDOW_MM = 4.0
-TOTAL_REACTION_MIN_KN = 0.9 * 2.0 * PRELOAD_KN  # the grip rests on the total (docs/application.md)
 OVERSHOOT_LIMIT_PCT = 5.0  # brief 4
 SETTLING_LIMIT_S = 30.0
 STEADY_ERROR_LIMIT_MM = 0.05
-TURNING_KM_H = 1.0  # the belt counts as turning above this
-LEARN_SPEED_MARGIN_KM_H = 13.5  # FB_DriveSpeedLimit's 12 km/h plus the drive's overshoot
 SPEED_REACHED = 0.99
+OLD_BELT_MISALIGNMENT_MM, NEW_BELT_MISALIGNMENT_MM = 1.45, 1.9  # corner-belt-change: the source's belt, then one
+LEARNED_SHIFT_TOLERANCE_MM = 0.05  # at the set's end; the learned shift within the centring's steady error
 
 PLOT_GROUPS = [
     ("position [mm]", ["pos_ext_mm", "pos_int_mm"]),
@@ -107,7 +104,7 @@ def tension_spin_centre(plc: PlcLibrary) -> ScenarioResult:
     rig.set_plant_input("tyre_fz_n", tyre_load_n)
     events = {"tensioned": done_at, "spin": rig.time_s}
     reached = _spin_up(rig)
-    refused = _refused(rig.trace.window(events["spin"]))
+    refused = status_seen(rig.trace.window(events["spin"]), "OUT_OF_REACH")
     if not refused:
         events["at_speed"] = rig.time_s
         rig.run(SETTLE_S)
@@ -141,17 +138,12 @@ def _spin_up(rig: Rig) -> float | None:
     """The operator's set-point ramp to 150 km/h; the time the belt reached it, or None (refused or too slow)."""
     started = rig.time_s
     spin(rig, km_h_to_rpm(SPEED_KM_H), SPIN_S)
-    if _refused(rig.trace.window(started)):
+    if status_seen(rig.trace.window(started), "OUT_OF_REACH"):
         return None
     if rig.plant_value("belt_speed_km_h") >= SPEED_REACHED * SPEED_KM_H:
         return rig.time_s
     return run_until_output(rig, "RollerSpeed_rpm", lambda v: v >= SPEED_REACHED * km_h_to_rpm(SPEED_KM_H),
                             started + SPEED_TIMEOUT_S - rig.time_s)
-
-
-def _refused(trace: Trace) -> bool:
-    words = trace["StatusWord"].astype(np.int64)
-    return bool(len(words)) and has_status(int(np.bitwise_or.reduce(words)), "OUT_OF_REACH")
 
 
 def _stop_release_tension(rig: Rig, events: dict[str, float], tension_again: bool = True) -> None:
@@ -174,8 +166,7 @@ def _common(trace: Trace, events: dict[str, float], duration: float | None, done
     judged = (done_at, done_at + HOLD_S)
     force_ext = window_mean(trace, "force_belt_ext_n", *judged) / N_PER_KN
     force_int = window_mean(trace, "force_belt_int_n", *judged) / N_PER_KN
-    turning = trace.window(events["spin"])
-    turning = turning.rows(turning["belt_speed_km_h"] > TURNING_KM_H) if len(turning) else turning
+    turned = turning(trace.window(events["spin"]))
     metrics = {f"event_{name}_s": t for name, t in events.items()}
     metrics |= {
         "tension_done": duration is not None,
@@ -184,7 +175,7 @@ def _common(trace: Trace, events: dict[str, float], duration: float | None, done
         "force_int_kN": force_int,
         "peak_force_kN": float(max(np.max(trace["force_belt_ext_n"]), np.max(trace["force_belt_int_n"]))) / N_PER_KN,
         "peak_stress_MPa": float(np.max(trace["belt_stress_mpa"])),
-        "max_excursion_mm": _excursion(turning),
+        "max_excursion_mm": _excursion(turned),
         "fault_word": int(np.bitwise_or.reduce(trace["FaultWord"].astype(np.int64))),
         "learned_zero_drift_mm": float(trace["ZeroDriftDifference_mm"][-1]),
         "learned_uncertainty_mm": float(trace["ZeroDriftUncertainty_mm"][-1]),
@@ -213,11 +204,9 @@ def _robust_checks(trace: Trace, events: dict[str, float], reached: float | None
                         float(np.mean(trace.window(events["step"] - BEFORE_STEP_S, events["step"])["belt_lateral_mm"])),
                         BELT_CENTRE_MM + STEP_MM, FINAL_WINDOW_S)
     second_spin = trace.window(events["second_spin"])
-    turning = trace.window(events["spin"])
-    turning = turning.rows(turning["belt_speed_km_h"] > TURNING_KM_H)
+    turned = turning(trace.window(events["spin"]))
     enabled = trace.window(events["spin"], events["stop"])  # the operator stops the belt after the step
-    learning = first_spin.rows(first_spin["DriveEnable"] > 0.5)
-    learning_s = float(np.sum((learning["StatusWord"].astype(np.int64) >> 13) & 1)) * _scan_s(trace)
+    learning_s = status_time_s(first_spin, "LEARNING", where=first_spin["DriveEnable"] > 0.5)
     metrics |= {
         "time_to_speed_s": float("inf") if reached is None else reached - events["spin"],
         "second_time_to_speed_s": float("inf") if second is None else second - events["second_spin"],
@@ -228,10 +217,10 @@ def _robust_checks(trace: Trace, events: dict[str, float], reached: float | None
         "overshoot_pct": step.overshoot_pct,
         "settling_time_5pct_s": step.settling_time_5pct_s,
         "steady_state_error_mm": step.steady_state_error,
-        "min_edge_stretch_mm": float(np.min(turning["belt_edge_stretch_min_mm"])),
-        "min_total_reaction_kN": float(np.min(turning["force_belt_ext_n"] + turning["force_belt_int_n"])) / N_PER_KN,
-        "min_side_reaction_kN": float(min(np.min(turning["force_belt_ext_n"]),
-                                          np.min(turning["force_belt_int_n"]))) / N_PER_KN,
+        "min_edge_stretch_mm": float(np.min(turned["belt_edge_stretch_min_mm"])),
+        "min_total_reaction_kN": float(np.min(turned["force_belt_ext_n"] + turned["force_belt_int_n"])) / N_PER_KN,
+        "min_side_reaction_kN": float(min(np.min(turned["force_belt_ext_n"]),
+                                          np.min(turned["force_belt_int_n"]))) / N_PER_KN,
     }
     return [
         Check("time_to_speed_s", metrics["time_to_speed_s"], SPEED_TIMEOUT_S, "<="),
@@ -258,10 +247,6 @@ def _refusal_checks(trace: Trace, events: dict[str, float], metrics: dict) -> li
         Check("max_speed_km_h", metrics["max_speed_km_h"], LEARN_SPEED_MARGIN_KM_H, "<"),
         Check("final_speed_km_h", metrics["final_speed_km_h"], TURNING_KM_H, "<"),
     ]
-
-
-def _scan_s(trace: Trace) -> float:
-    return float(trace.t_s[1] - trace.t_s[0]) if len(trace) > 1 else 0.0
 
 
 @dataclass(frozen=True)
@@ -293,9 +278,8 @@ CORNERS = (
 
 def corner_scenario(corner: Corner):
     def play(plc: PlcLibrary) -> ScenarioResult:
-        with varied(Variation(plant=merge_overrides(current_variation().plant, corner.plant),
-                              seed=current_variation().seed, tyre_load_n=current_variation().tyre_load_n,
-                              tyre_slip_deg=current_variation().tyre_slip_deg)):
+        outer = current_variation()
+        with varied(replace(outer, plant=merge_overrides(outer.plant, corner.plant))):
             result = tension_spin_centre(plc)
         return replace(result, scenario=corner.name)
     return play
@@ -304,8 +288,8 @@ def corner_scenario(corner: Corner):
 def belt_change(plc: PlcLibrary) -> ScenarioResult:
     """A belt learned, then changed for one whose zero drift sits 0.45 mm further (1.9 mm): the
     operator declares it, and the first spin-up of the new belt learns anew (nothing carried over)."""
-    with varied(Variation(plant=merge_overrides(current_variation().plant, {"belt": {"structural_misalignment_mm":
-                                                                                     1.45}}))):
+    old_belt = {"belt": {"structural_misalignment_mm": OLD_BELT_MISALIGNMENT_MM}}
+    with varied(Variation(plant=merge_overrides(current_variation().plant, old_belt))):
         rig = bench_rig(plc)
     rig.run_until(START_AT_S)
     tension(rig, TENSIONING_TIMEOUT_S)
@@ -315,8 +299,8 @@ def belt_change(plc: PlcLibrary) -> ScenarioResult:
     old_learned = rig.output("ZeroDriftDifference_mm")
     events = {"stop": rig.time_s}
     _stop_release_tension(rig, events, tension_again=False)
-    belt = bench_plant_params({"belt": {"structural_misalignment_mm": 1.9}}).belt
-    rig.p[:] = build_plant(bench_plant_params({"belt": {"structural_misalignment_mm": 1.9}})).params
+    new_bench = bench_plant_params({"belt": {"structural_misalignment_mm": NEW_BELT_MISALIGNMENT_MM}})
+    rig.p[:] = build_plant(new_bench).params
     rig.set_input("HmiBeltChanged", True)
     rig.run(REQUEST_PULSE_S)
     rig.set_input("HmiBeltChanged", False)
@@ -328,18 +312,18 @@ def belt_change(plc: PlcLibrary) -> ScenarioResult:
     rig.run(SETTLE_S)
     trace = rig.trace
     first_spin = trace.window(events["spin"])
-    learning = first_spin.rows(first_spin["DriveEnable"] > 0.5)
-    learning_s = float(np.sum((learning["StatusWord"].astype(np.int64) >> 13) & 1)) * _scan_s(trace)
+    learning_s = status_time_s(first_spin, "LEARNING", where=first_spin["DriveEnable"] > 0.5)
     shift = rig.output("ZeroDriftDifference_mm") - old_learned
     metrics = {"old_zero_drift_mm": old_learned, "new_zero_drift_mm": rig.output("ZeroDriftDifference_mm"),
                "zero_drift_shift_mm": shift, "learning_s": learning_s, "first_spin_excursion_mm": _excursion(first_spin),
                "time_to_speed_s": float("inf") if reached is None else reached - events["spin"],
                "fault_word": int(np.bitwise_or.reduce(trace["FaultWord"].astype(np.int64))),
-               "contact_difference_mm": belt.contact_ext_mm - belt.contact_int_mm}
+               "contact_difference_mm": new_bench.belt.contact_ext_mm - new_bench.belt.contact_int_mm}
     checks = [
         Check("forgotten_on_belt_change", float(forgotten), 0.5, ">"),
         Check("relearned", rig.output("MisalignmentLearned"), 0.5, ">"),
-        Check("learned_shift_error_mm", shift - 0.45, 0.05, "abs<"),
+        Check("learned_shift_error_mm", shift - (NEW_BELT_MISALIGNMENT_MM - OLD_BELT_MISALIGNMENT_MM),
+              LEARNED_SHIFT_TOLERANCE_MM, "abs<"),
         Check("learning_s", learning_s, LEARNING_LIMIT_S, "<="),
         Check("first_spin_excursion_mm", metrics["first_spin_excursion_mm"], FIRST_SPIN_WINDOW_MM, "<"),
         Check("time_to_speed_s", metrics["time_to_speed_s"], SPEED_TIMEOUT_S, "<="),

@@ -75,14 +75,14 @@ END_IF;
 Learning := Tensioned AND NOT Refused AND NOT Learned;
 IF NOT Tensioned OR Refused THEN
   Limit_rpm := 0.0;
-ELSIF Learning THEN
-  Limit_rpm := LEARN_SPEED_KM_H / KM_H_PER_M_S * SECONDS_PER_MIN / (PI * Bench.RollerDiameter_m);
-ELSIF Holding THEN
-  Limit_rpm := HeldSpeed_rpm;
 ELSE
-  Limit_rpm := FULL_SPEED_RPM;
-END_IF;
-IF Learning AND Holding THEN
-  Limit_rpm := MIN(Limit_rpm, HeldSpeed_rpm);
+  IF Learning THEN
+    Limit_rpm := LEARN_SPEED_KM_H / KM_H_PER_M_S * SECONDS_PER_MIN / (PI * Bench.RollerDiameter_m);
+  ELSE
+    Limit_rpm := FULL_SPEED_RPM;
+  END_IF;
+  IF Holding THEN
+    Limit_rpm := MIN(Limit_rpm, HeldSpeed_rpm);
+  END_IF;
 END_IF;
 END_FUNCTION_BLOCK
